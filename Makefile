@@ -13,7 +13,8 @@ setup:
 	@bash tools/setup.sh
 
 run: setup
-	@$(PYTHON) tools/main_job.py --out out
+	@bin/peri-shpb study --out out/study
+	@echo "report: out/study/report.md"
 
 test: setup
 	@bash tools/run_tests.sh

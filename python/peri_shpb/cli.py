@@ -156,7 +156,65 @@ def run_simulate(args) -> int:
     return 0
 
 
-SUBCOMMANDS = [add_reduce_command, add_synth_command, add_simulate_command]
+# --------------------------------------------------------------------------- study
+
+
+def _rate_list(text: str) -> list:
+    try:
+        rates = [float(item) for item in text.replace(",", " ").split()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a list of strain rates "
+                                         "(for example 13.48,24.47,53.61)") from None
+    if not rates or any(r <= 0 for r in rates):
+        raise argparse.ArgumentTypeError("strain rates must be positive numbers")
+    return rates
+
+
+def add_study_command(subparsers):
+    from .study import DEFAULT_DATA, RESOLUTIONS
+
+    parser = subparsers.add_parser(
+        "study", help="the ZrB2-SiC study: baseline, G_c inversion, fit, figures, report",
+        description="Run the paper's study on a tests.csv (strain rate, measured peak): the "
+                    "baseline with G_c = 43.80 J/m^2, the per-test inversion of G_c, the fit "
+                    "of G_dc = a rate + b, re-simulation and leave-one-out, figures, fracture "
+                    "measures; writes DIR/report.md and DIR/study.json. An interrupted study "
+                    "resumes: finished runs in DIR/runs are reused. See doc/study.rst.")
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR")
+    parser.add_argument("--resolution", choices=list(RESOLUTIONS), default="default",
+                        help="particle spacing: " + ", ".join(
+                            f"{k} {v * 1e3:g} mm" for k, v in RESOLUTIONS.items())
+                        + " (default: default)")
+    parser.add_argument("--rates", type=_rate_list, metavar="LIST",
+                        help="only the tests at these strain rates, e.g. 13.48,24.47,53.61")
+    parser.add_argument("--data", type=Path, default=DEFAULT_DATA, metavar="CSV",
+                        help="tests.csv in the measured-data format (default: the paper's "
+                             "Table 2, examples/brazil/data/tests.csv)")
+    parser.add_argument("--np", type=int, default=1, help="MPI ranks per LAMMPS run (default 1)")
+    parser.add_argument("--jobs", type=int,
+                        help="LAMMPS runs at a time (default: cores / ranks)")
+    parser.add_argument("--no-figures", action="store_true", help="skip the figures")
+    parser.add_argument("--quiet", action="store_true", help="no progress lines")
+    parser.set_defaults(handler=run_study_command)
+
+
+def run_study_command(args) -> int:
+    from .study import StudyOptions, run_study
+
+    if args.np < 1 or (args.jobs is not None and args.jobs < 1):
+        raise PeriShpbError("--np and --jobs must be at least 1")
+    study = run_study(StudyOptions(out=args.out, resolution=args.resolution, data=args.data,
+                                   rates=args.rates, ranks=args.np, jobs=args.jobs,
+                                   quiet=args.quiet, figures=not args.no_figures))
+    fit = study["fit"]
+    print(f"G_dc = ({fit['a_J_m2_s']:.2f} +- {fit['sigma_a']:.2f}) rate + "
+          f"({fit['b_J_m2']:.1f} +- {fit['sigma_b']:.1f}) J/m^2; fitted-law peak errors max "
+          f"{study['errors']['fitted_law']['max_percent']:.2f}%, RMS "
+          f"{study['errors']['fitted_law']['rms_percent']:.2f}%")
+    return 0
+
+
+SUBCOMMANDS = [add_reduce_command, add_synth_command, add_simulate_command, add_study_command]
 
 
 class ArgumentParser(argparse.ArgumentParser):

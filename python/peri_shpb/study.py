@@ -1,0 +1,479 @@
+"""``peri-shpb study``: the paper's ZrB2-SiC study, end to end (doc/study.rst).
+
+For every test of a tests.csv (strain rate, measured peak splitting stress), the dynamic
+Brazilian-disc deck examples/brazil/in.brazil_<rate> is run in LAMMPS and reduced like a
+lab test. The stages:
+
+1. baseline: G_c = 43.80 J/m^2 at every rate; the pulse amplitude is tuned (secant) until
+   the specimen gauge sees the test's strain rate within RATE_TOL;
+2. inversion: per test, the rate-independent G_c and the pulse amplitude that give both the
+   measured peak (within PEAK_TOL) and the test's strain rate: a two-unknown Broyden
+   iteration on (log amplitude, log G_c) started from the baseline runs;
+3. fit of G_dc = a rate + b to the inverted values (least squares, standard errors);
+4. re-simulation with the fitted law, and leave-one-out predictions (law fitted on the
+   other tests), each run with the test's own pulse;
+5. figures, fracture measures, DIR/report.md and DIR/study.json (study_report.py).
+
+Every run lives in DIR/runs/<rate>/<stage>-<amplitude>-<G_c>/ and is reused when its
+result.json exists, so an interrupted study resumes where it stopped. Runs of different
+tests go in parallel (one LAMMPS per `ranks` cores).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import re
+import shutil
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .data import load_summary, load_test, write_test
+from .errors import PeriShpbError
+from .lammps import ROOT, run_deck
+from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
+from .simulate import assemble_test
+
+DECK_DIR = ROOT / "examples" / "brazil"
+INCLUDE = DECK_DIR / "brazil.include"
+DEFAULT_DATA = DECK_DIR / "data" / "tests.csv"
+
+# particle spacing (m); the horizon is 3 dx. Particles in the disc: quick 3 487, default
+# 6 809, fine 26 397, paper 129 000 (the paper used 120 000 elements); 'default' is what
+# fits the 15-minute budget on two cores.
+RESOLUTIONS = {"quick": 5e-4, "default": 4e-4, "fine": 2.5e-4, "paper": 1.5e-4}
+
+GC_BASELINE = 43.80                  # J/m^2: K_IC = 4.68 MPa m^0.5 through Eq 3.12
+EQ_4_1 = (27.13, 43.80)              # the paper's fitted law G_dc = a rate + b
+PAPER_HORIZON_M = 1.01 * math.sqrt(3.0) * (math.pi * 0.005 ** 2 * 0.005 / 120000) ** (1 / 3)
+PULSE_DURATION_S = 200e-6            # half-sine; the peak comes on its rising half
+PEAK_TOL = 0.01
+RATE_TOL = 0.03                      # the simulated gauge rate scatters by about 2%
+MAX_RUNS = 10                        # inversion runs per test
+SPECIMEN_E_PA, SPECIMEN_NU = 500e9, 0.25
+SOUND_SPEED = math.sqrt(500e9 / 4750.0)
+CFL = 0.5                            # brazil.include's default time step, dx/c0 units
+DUMP_INTERVAL_S = 1e-6               # damage dumps of the fitted-law runs
+
+
+@dataclass
+class StudyTest:
+    rate: float
+    peak_MPa: float
+    label: str
+    paper_peak_MPa: float | None = None
+
+
+def load_study_tests(csv_path: Path, rates: list[float] | None = None) -> list[StudyTest]:
+    """The tests of a tests.csv, optionally only those at `rates` (matched to 0.1%)."""
+    summary = load_summary(csv_path)
+    paper = {}
+    with open(csv_path, newline="", encoding="utf-8-sig") as handle:
+        for row in csv.DictReader(handle):
+            value = (row.get("paper_simulated_peak_MPa") or "").strip()
+            if value:
+                paper[float(row["strain_rate_per_s"])] = float(value)
+    tests = [StudyTest(float(r), float(p), f"{r:g}", paper.get(float(r)))
+             for r, p in zip(summary.strain_rate_per_s, summary.peak_stress_MPa)]
+    if rates:
+        chosen = []
+        for rate in rates:
+            match = [t for t in tests if abs(t.rate / rate - 1) < 1e-3]
+            if not match:
+                raise PeriShpbError(f"no test at {rate:g} 1/s in {csv_path} (it has "
+                                    f"{', '.join(t.label for t in tests)})")
+            chosen.append(match[0])
+        tests = chosen
+    return sorted(tests, key=lambda t: t.rate)
+
+
+def deck_for(rate: float) -> tuple[Path, dict]:
+    """The per-rate deck of examples/brazil, or the shared include for any other rate."""
+    deck = DECK_DIR / f"in.brazil_{rate:g}"
+    if deck.exists():
+        return deck, {"include": INCLUDE}
+    return INCLUDE, {"rate": rate}
+
+
+def time_to_peak_estimate(test: StudyTest) -> float:
+    """Elastic estimate: the centre strain at the peak is sigma (1 + 3 nu) / E."""
+    return test.peak_MPa * 1e6 * (1 + 3 * SPECIMEN_NU) / (SPECIMEN_E_PA * test.rate)
+
+
+def fmt(value: float) -> str:
+    return f"{value:.6g}"
+
+
+class Progress:
+    """One line per finished run, with the study's overall count and elapsed time."""
+
+    def __init__(self, quiet: bool = False):
+        self.quiet = quiet
+        self.lock = threading.Lock()
+        self.done = self.reused = 0
+        self.start = time.time()
+        self.stage = ""
+        self.expected = 0
+
+    def begin_stage(self, name: str, expected_runs: int):
+        self.stage, self.expected, self.stage_done = name, expected_runs, 0
+        self.say(f"== {name} (about {expected_runs} runs)")
+
+    def say(self, text: str):
+        if not self.quiet:
+            with self.lock:
+                print(text, flush=True)
+
+    def run_finished(self, text: str, reused: bool):
+        with self.lock:
+            self.done += 1
+            self.reused += reused
+            self.stage_done += 1
+            elapsed = time.time() - self.start
+            if not self.quiet:
+                print(f"  [{self.stage} {self.stage_done}/~{self.expected} | study "
+                      f"{elapsed / 60:5.1f} min, {self.done} runs, {self.reused} reused] {text}",
+                      flush=True)
+
+
+@dataclass
+class Run:
+    """One LAMMPS run of a test: its inputs and its reduced result."""
+    rate: float
+    amplitude_Pa: float
+    gc: float
+    stage: str
+    directory: str
+    strain_rate_per_s: float
+    peak_stress_MPa: float
+    time_to_peak_s: float | None
+    equilibrium_ratio_at_peak: float | None
+    particles: int
+    bonds: int
+    wall_s: float
+    steps: int
+    failed: bool                   # the disc split before the run's time limit
+
+    def errors(self, test: StudyTest) -> tuple[float, float]:
+        return self.strain_rate_per_s / test.rate - 1, self.peak_stress_MPa / test.peak_MPa - 1
+
+
+class RunCache:
+    """Runs of the study, each in its own directory, reused when already done."""
+
+    def __init__(self, root: Path, dx: float, ranks: int, progress: Progress):
+        self.root, self.dx, self.ranks, self.progress = Path(root), dx, ranks, progress
+
+    def directory(self, rate: float, stage: str, amplitude: float, gc: float) -> Path:
+        return self.root / "runs" / f"{rate:g}" / f"{stage}-{fmt(amplitude / 1e6)}MPa-{fmt(gc)}"
+
+    def run(self, test: StudyTest, stage: str, amplitude: float, gc: float,
+            dumps: bool = False) -> Run:
+        amplitude, gc = float(fmt(amplitude)), float(fmt(gc))   # the key is what is run
+        workdir = self.directory(test.rate, stage, amplitude, gc)
+        result_file = workdir / "result.json"
+        if result_file.exists():
+            run = Run(**json.loads(result_file.read_text()))
+            self._report(test, run, reused=True)
+            return run
+        if workdir.exists():                   # an interrupted run: start it again
+            shutil.rmtree(workdir)
+        deck, variables = deck_for(test.rate)
+        dt = CFL * self.dx / SOUND_SPEED
+        tmax = min(PULSE_DURATION_S, 2.0 * time_to_peak_estimate(test) + 15e-6)
+        variables.update(dx=self.dx, amp=amplitude, gc=gc, dur=PULSE_DURATION_S, tmax=tmax,
+                         cfl=CFL, ndump=max(1, round(DUMP_INTERVAL_S / dt)) if dumps
+                         else 10 ** 9)
+        log, wall = run_deck(deck, workdir, variables, nranks=self.ranks, quiet=True)
+        test_data = assemble_test(workdir, test.rate)
+        write_test(workdir, test_data)
+        reduction = reduce_test(load_test(workdir), ReductionOptions())
+        write_reduction(reduction, workdir)
+        summary = summary_dict(reduction)
+        # the thermo lines: step time P1 P2 sigma broken
+        steps = [int(m) for m in re.findall(r"^\s+(\d+)(?:\s+\S+){5}\s*$", log, re.M)]
+        particles = int(re.search(r"Created (\d+) atoms", log).group(1))
+        bonds = int(re.search(r"fix peri/dg: (\d+) bonds", log).group(1))
+        final_step = max(steps) if steps else 0
+        run = Run(rate=test.rate, amplitude_Pa=amplitude, gc=gc, stage=stage,
+                  directory=str(workdir.relative_to(self.root)),
+                  strain_rate_per_s=summary["strain_rate_per_s"] or float("nan"),
+                  peak_stress_MPa=summary["peak_stress_MPa"] or float("nan"),
+                  time_to_peak_s=summary["time_to_peak_s"],
+                  equilibrium_ratio_at_peak=summary["equilibrium_ratio_at_peak"],
+                  particles=particles, bonds=bonds, wall_s=wall, steps=final_step,
+                  failed=final_step * dt < 0.999 * tmax)
+        tmp = result_file.with_suffix(".tmp")
+        tmp.write_text(json.dumps(asdict(run), indent=2) + "\n")
+        tmp.replace(result_file)                # result.json appears only when complete
+        self._report(test, run, reused=False)
+        return run
+
+    def _report(self, test: StudyTest, run: Run, reused: bool):
+        d_rate, d_peak = run.errors(test)
+        self.progress.run_finished(
+            f"{test.label} 1/s: pulse {run.amplitude_Pa / 1e6:7.2f} MPa, G_c {run.gc:8.2f} "
+            f"-> rate {run.strain_rate_per_s:6.2f} ({d_rate:+.1%}), peak "
+            f"{run.peak_stress_MPa:6.1f} MPa ({d_peak:+.1%} of measured)"
+            + ("" if run.failed else ", not split") + ("" if reused else f", {run.wall_s:.0f} s"),
+            reused)
+
+
+# --------------------------------------------------------------------------- the stages
+
+
+def baseline_stage(cache: RunCache, test: StudyTest, pulse_Pa: float) -> Run:
+    """The rate-independent G_c of the quasi-static toughness, driven by the test's own
+    incident pulse (the one the inversion found), as the paper drove its simulations by
+    the measured incident waves. Its strain rate is whatever that pulse gives it."""
+    return cache.run(test, "baseline", pulse_Pa, GC_BASELINE)
+
+
+def best_run(runs: list[Run], test: StudyTest) -> Run:
+    """The run closest to the targets, each error in units of its tolerance."""
+    def distance(run):
+        d_rate, d_peak = run.errors(test)
+        return max(abs(d_rate) / RATE_TOL, abs(d_peak) / PEAK_TOL)
+    return min(runs, key=distance)
+
+
+# Starting point of the inversion. PMB strength goes like sqrt(G_c / delta), so G_c is
+# started at G_REF (peak / PEAK_REF)^2 (delta / DELTA_REF), constants from a quick-resolution
+# study; the pulse at about 10 MPa per 1/s for a 200 us half-sine, a little more at higher
+# rates. Only a start: the iteration owns the answer.
+G_REF, PEAK_REF, DELTA_REF, PULSE_PER_RATE = 2100.0, 230.85, 1.5e-3, 10e6
+PRIOR_JACOBIAN = np.array([[1.0, 0.0],     # d ln rate / d (ln pulse, ln G_c)
+                           [0.3, 0.45]])   # d ln peak / d (ln pulse, ln G_c)
+
+
+def inversion_start(test: StudyTest, dx: float) -> tuple[float, float]:
+    return (PULSE_PER_RATE * test.rate * (test.rate / 13.48) ** 0.13,
+            G_REF * (test.peak_MPa / PEAK_REF) ** 2 * (3 * dx / DELTA_REF))
+
+
+def response_plane(xs: np.ndarray, fs: np.ndarray):
+    """Least-squares plane f = J x + c through all runs of a test, or None where the runs
+    do not span both unknowns. The peak is a noisy function of its inputs (which bond breaks
+    first is decided by chance: runs 0.05% apart in G_c differ by 0.6% in peak), so a
+    regression over every run is steadier than a secant through the last two."""
+    if len(xs) < 3:
+        return None
+    design = np.column_stack([xs, np.ones(len(xs))])
+    if np.linalg.cond(design) > 1e7:
+        return None
+    coeffs, *_ = np.linalg.lstsq(design, fs, rcond=None)
+    jac, offset = coeffs[:2].T, coeffs[2]
+    # the signs physics gives: a harder pulse loads faster, a tougher disc holds more
+    if not (0.3 <= jac[0, 0] <= 3.0 and 0.1 <= jac[1, 1] <= 1.5):
+        return None
+    return jac, offset
+
+
+def inversion_stage(cache: RunCache, test: StudyTest) -> list[Run]:
+    """Find (pulse amplitude, G_c) giving the measured peak within PEAK_TOL and the test's
+    strain rate within RATE_TOL. Unknowns x = (ln pulse, ln G_c), residual
+    f = (ln rate/rate*, ln peak/peak*). The second run is a Newton step with PRIOR_JACOBIAN,
+    the third a Newton step with its secant update, every later one the root of the
+    least-squares plane through all runs (response_plane), each taken from the best run so
+    far and at most 0.5 in either logarithm."""
+    amp0, gc0 = inversion_start(test, cache.dx)
+    x = np.array([math.log(amp0), math.log(gc0)])
+    target = np.array([math.log(test.rate), math.log(test.peak_MPa)])
+    runs: list[Run] = []
+    xs, fs = [], []
+    jac = PRIOR_JACOBIAN.copy()
+    scale = np.array([RATE_TOL, PEAK_TOL])
+    for _ in range(MAX_RUNS):
+        run = cache.run(test, "inversion", math.exp(x[0]), math.exp(x[1]))
+        runs.append(run)
+        d_rate, d_peak = run.errors(test)
+        if abs(d_rate) <= RATE_TOL and abs(d_peak) <= PEAK_TOL:
+            break
+        xs.append(x.copy())
+        fs.append(np.array([math.log(max(run.strain_rate_per_s, 1e-9)),
+                            math.log(max(run.peak_stress_MPa, 1e-9))]) - target)
+        best = int(np.argmin([np.max(np.abs(f) / scale) for f in fs]))
+        plane = response_plane(np.array(xs), np.array(fs))
+        if plane is not None:
+            jac, offset = plane
+            goal = np.linalg.lstsq(jac, -offset, rcond=None)[0]
+        else:
+            if len(xs) == 2:
+                dx, df = xs[1] - xs[0], fs[1] - fs[0]
+                if dx @ dx > 1e-12:
+                    jac = jac + np.outer(df - jac @ dx, dx) / (dx @ dx)
+            goal = xs[best] - np.linalg.lstsq(jac, fs[best], rcond=None)[0]
+        x = xs[best] + np.clip(goal - xs[best], -0.5, 0.5)
+        if any(np.allclose(x, old, atol=1e-5, rtol=0) for old in xs):
+            # the model points at a run already made: try half-way to it from the best
+            x = 0.5 * (x + xs[best]) + np.array([0.0, 0.003])
+    return runs
+
+
+@dataclass
+class LinearFit:
+    a: float
+    b: float
+    sigma_a: float
+    sigma_b: float
+    covariance_ab: float
+    residual_rms: float
+    r_squared: float
+
+    def __call__(self, rate):
+        return self.a * np.asarray(rate) + self.b
+
+
+def fit_linear(rates, values) -> LinearFit:
+    """Least squares of values = a rate + b; standard errors from the residual scatter."""
+    rates, values = np.asarray(rates, float), np.asarray(values, float)
+    design = np.column_stack([rates, np.ones_like(rates)])
+    coeffs, *_ = np.linalg.lstsq(design, values, rcond=None)
+    residual = values - design @ coeffs
+    dof = max(len(rates) - 2, 1)
+    s2 = float(residual @ residual) / dof
+    cov = s2 * np.linalg.inv(design.T @ design) if len(rates) > 2 else np.full((2, 2), np.nan)
+    total = float(((values - values.mean()) ** 2).sum())
+    return LinearFit(a=float(coeffs[0]), b=float(coeffs[1]), sigma_a=float(math.sqrt(cov[0, 0])),
+                     sigma_b=float(math.sqrt(cov[1, 1])), covariance_ab=float(cov[0, 1]),
+                     residual_rms=float(math.sqrt(np.mean(residual ** 2))),
+                     r_squared=1 - float(residual @ residual) / total if total > 0 else 1.0)
+
+
+def error_summary(relative_errors) -> dict:
+    errors = np.abs(np.asarray(relative_errors, float))
+    return {"max_percent": float(100 * errors.max()),
+            "rms_percent": float(100 * math.sqrt(np.mean(errors ** 2)))}
+
+
+def line_through_data(tests: list[StudyTest]) -> dict:
+    """The data's own scatter: a straight line peak = c rate + d through the measured points,
+    its errors and its leave-one-out prediction errors."""
+    rates = np.array([t.rate for t in tests])
+    peaks = np.array([t.peak_MPa for t in tests])
+    line = fit_linear(rates, peaks)
+    fitted = line(rates) / peaks - 1
+    loo = []
+    for k in range(len(tests)):
+        keep = np.arange(len(tests)) != k
+        if keep.sum() >= 2:
+            loo.append(fit_linear(rates[keep], peaks[keep])(rates[k]) / peaks[k] - 1)
+    return {"slope_MPa_s": line.a, "intercept_MPa": line.b,
+            "errors_percent": [100 * e for e in fitted], "fit": error_summary(fitted),
+            "leave_one_out": error_summary(loo) if loo else None,
+            "leave_one_out_percent": [100 * e for e in loo]}
+
+
+# --------------------------------------------------------------------------- the driver
+
+
+@dataclass
+class StudyOptions:
+    out: Path
+    resolution: str = "default"
+    data: Path = DEFAULT_DATA
+    rates: list[float] | None = None
+    ranks: int = 1
+    jobs: int | None = None
+    quiet: bool = False
+    figures: bool = True
+
+
+@dataclass
+class TestResult:
+    test: StudyTest
+    baseline: list[Run] = field(default_factory=list)
+    inversion: list[Run] = field(default_factory=list)
+    fitted: Run | None = None
+    loo: Run | None = None
+    loo_gc: float | None = None
+
+
+def parallel_map(function, items, jobs: int):
+    if jobs <= 1 or len(items) <= 1:
+        return [function(item) for item in items]
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        return list(pool.map(function, items))
+
+
+def run_study(options: StudyOptions) -> dict:
+    if options.resolution not in RESOLUTIONS:
+        raise PeriShpbError(f"unknown resolution '{options.resolution}': use "
+                            f"{', '.join(RESOLUTIONS)}")
+    tests = load_study_tests(Path(options.data), options.rates)
+    if len(tests) < 2:
+        raise PeriShpbError("the study needs at least two tests to fit G_dc = a rate + b")
+    out = Path(options.out)
+    out.mkdir(parents=True, exist_ok=True)
+    dx = RESOLUTIONS[options.resolution]
+    jobs = options.jobs or max(1, (os.cpu_count() or 1) // options.ranks)
+    progress = Progress(options.quiet)
+    cache = RunCache(out, dx, options.ranks, progress)
+    results = [TestResult(t) for t in tests]
+    timings = {}
+    progress.say(f"study: {len(tests)} tests ({', '.join(t.label for t in tests)} 1/s), "
+                 f"resolution {options.resolution} (dx = {dx * 1e3:.3g} mm, horizon "
+                 f"{3 * dx * 1e3:.3g} mm), {jobs} run(s) at a time on {options.ranks} rank(s)"
+                 f"; output in {out}")
+
+    def stage(name, expected, function):
+        progress.begin_stage(name, expected)
+        start = time.time()
+        parallel_map(function, results, jobs)
+        timings[name] = time.time() - start
+
+    def do_inversion(r):
+        r.inversion = inversion_stage(cache, r.test)
+
+    def do_baseline(r):
+        r.baseline = [baseline_stage(cache, r.test, best_run(r.inversion, r.test).amplitude_Pa)]
+
+    # The inversion runs first: it finds each test's incident pulse, which the baseline
+    # then uses too (the report keeps the issue's order: baseline, inversion).
+    stage("inversion", 4 * len(tests), do_inversion)
+    stage("baseline", len(tests), do_baseline)
+
+    # 3. the fit
+    start = time.time()
+    inverted = [best_run(r.inversion, r.test) for r in results]
+    rates = np.array([t.rate for t in tests])
+    gcs = np.array([run.gc for run in inverted])
+    law = fit_linear(rates, gcs)
+    loo_laws = []
+    for k in range(len(tests)):
+        keep = np.arange(len(tests)) != k
+        loo_laws.append(fit_linear(rates[keep], gcs[keep]) if keep.sum() >= 2 else None)
+    timings["fit"] = time.time() - start
+    progress.say(f"== fit: G_dc = ({law.a:.2f} +- {law.sigma_a:.2f}) rate + "
+                 f"({law.b:.1f} +- {law.sigma_b:.1f}) J/m^2 (Eq 4.1: {EQ_4_1[0]} rate + "
+                 f"{EQ_4_1[1]})")
+
+    def do_fitted(r):
+        k = results.index(r)
+        pulse = best_run(r.inversion, r.test).amplitude_Pa
+        r.fitted = cache.run(r.test, "fitted", pulse, max(float(law(r.test.rate)), 1.0),
+                             dumps=True)
+        if loo_laws[k] is not None:
+            r.loo_gc = max(float(loo_laws[k](r.test.rate)), 1.0)
+            r.loo = cache.run(r.test, "loo", pulse, r.loo_gc)
+
+    stage("fitted law and leave-one-out", 2 * len(tests), do_fitted)
+
+    from .study_report import write_report
+    start = time.time()
+    study = write_report(out, options, results, law, loo_laws, dx, timings,
+                         line_through_data(tests), figures=options.figures, progress=progress)
+    timings["report"] = time.time() - start
+    study["timings_s"] = timings
+    (out / "study.json").write_text(json.dumps(study, indent=2) + "\n")
+    progress.say(f"study done in {(time.time() - progress.start) / 60:.1f} min: "
+                 f"{out / 'report.md'}, {out / 'study.json'}")
+    return study
