@@ -37,7 +37,8 @@ add_library(peri_shpb_kernels STATIC
   src/PERI-SHPB/shpb_pulse.cpp
   src/PERI-SHPB/shpb_bar_solver.cpp
   src/PERI-SHPB/shpb_bar_properties.cpp
-  src/PERI-SHPB/shpb_dispersion.cpp)
+  src/PERI-SHPB/shpb_dispersion.cpp
+  src/PERI-SHPB/peri_fragments.cpp)
 target_include_directories(peri_shpb_kernels PUBLIC src/PERI-SHPB ${FFTW3_INCLUDE_DIR})
 target_link_libraries(peri_shpb_kernels PUBLIC ${FFTW3_LIBRARY})
 

@@ -12,6 +12,11 @@ foreach(t test_bar_solver test_dispersion test_bar_properties test_shpb_gauge_ke
   target_link_libraries(${t} PRIVATE peri_shpb_kernels GTest::gtest_main)
   gtest_discover_tests(${t} PROPERTIES LABELS unit TIMEOUT 60)
 endforeach()
+# prefixed so that `ctest -R fragment` runs these together with deck.test_fragments
+add_executable(test_peri_fragments unit/test_peri_fragments.cpp)
+target_link_libraries(test_peri_fragments PRIVATE peri_shpb_kernels GTest::gtest_main)
+gtest_discover_tests(test_peri_fragments TEST_PREFIX "peri_fragments." PROPERTIES LABELS unit
+  TIMEOUT 60)
 
 set(PYTHON_EXE /usr/bin/python3)
 file(GLOB DECK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_*.py)
