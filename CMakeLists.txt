@@ -48,7 +48,8 @@ add_library(perishpbplugin MODULE
   src/PERI-SHPB/pair_peri_pmb_rate.cpp
   src/PERI-SHPB/fix_peri_dg.cpp
   src/PERI-SHPB/fix_shpb_bar.cpp
-  src/PERI-SHPB/compute_shpb_gauge.cpp)
+  src/PERI-SHPB/compute_shpb_gauge.cpp
+  src/PERI-SHPB/compute_peri_fragments.cpp)
 target_include_directories(perishpbplugin PRIVATE ${LAMMPS_SOURCE_DIR} src/PERI-SHPB)
 target_compile_definitions(perishpbplugin PRIVATE LAMMPS_SMALLBIG)
 target_link_libraries(perishpbplugin PRIVATE peri_shpb_kernels MPI::MPI_CXX)

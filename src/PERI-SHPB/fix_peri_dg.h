@@ -66,6 +66,10 @@ class FixPeriDG : public Fix {
     nintact[i] -= 1.0;
   }
   int find_slot(int i, tagint partner_tag) const;
+  // read-only views of the family for computes: partner count and partner tags (0 = broken)
+  // of each owned atom; the pointers change when the arrays grow, so fetch them every time
+  const int *partner_counts() const { return npartner; }
+  const tagint *const *partner_tags() const { return partner; }
 
  protected:
   int quadrature_mode;

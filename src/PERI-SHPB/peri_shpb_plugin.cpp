@@ -5,6 +5,7 @@
 #include "lammpsplugin.h"
 #include "version.h"
 
+#include "compute_peri_fragments.h"
 #include "compute_shpb_gauge.h"
 #include "fix_peri_dg.h"
 #include "fix_shpb_bar.h"
@@ -20,6 +21,11 @@ static Pair *pair_peri_pmb_rate_creator(LAMMPS *lmp)
 static Compute *compute_shpb_gauge_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeShpbGauge(lmp, argc, argv);
+}
+
+static Compute *compute_peri_fragments_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputePeriFragments(lmp, argc, argv);
 }
 
 static Fix *fix_shpb_bar_creator(LAMMPS *lmp, int argc, char **argv)
@@ -61,5 +67,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "shpb/gauge";
   plugin.info = "PERI-SHPB: virtual strain gauge on the specimen";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &compute_shpb_gauge_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "peri/fragments";
+  plugin.info = "PERI-SHPB: fragments of a peridynamic body (connected intact bonds)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &compute_peri_fragments_creator;
   (*register_plugin)(&plugin, lmp);
 }
