@@ -18,14 +18,14 @@ VOLUME = DX**3
 DECK = """
 units           si
 dimension       3
-boundary        s s s
+boundary        {boundary}
 atom_style      peri
 atom_modify     map array
 {processors}
 lattice         sc {dx!r}
 region          box block -16 16 -16 16 0 2
 create_box      1 box
-region          disc cylinder z 0 0 12 0 2 units lattice
+region          disc {body} units lattice
 create_atoms    1 region disc
 {shape}
 {extra}
@@ -37,7 +37,7 @@ neighbor        {skin!r} bin
 neigh_modify    every 1 delay 0 check yes
 fix             1 all nve
 fix             PD all peri/dg
-compute         F all peri/fragments {args}
+compute         F {group} peri/fragments {args}
 compute         H all peri/fragments fix PD large 0.6
 thermo_style    custom step c_F[*] c_H[2] c_H[5] f_PD[2]
 thermo_modify   format float %.15g
@@ -64,8 +64,16 @@ TEAR = ("variable vx atom 60.0*(x>0.5*{dx})-60.0*(x<0.5*{dx})\n"
         "velocity all set v_vx 0 0 units box").format(dx=DX)
 
 
-def deck(shape="", extra="", args="", nsteps=0, processors=""):
-    return DECK.format(shape=shape, extra=extra, args=args, nsteps=nsteps,
+DISC = "cylinder z 0 0 12 0 2"
+# a bar along x through the box, which may be periodic in x (32 spacings)
+BAR = "block -16 16 -4 4 0 2"
+BAR_LENGTH = 32 * DX
+
+
+def deck(shape="", extra="", args="", nsteps=0, processors="", body=DISC, boundary="s s s",
+         group="all"):
+    return DECK.format(shape=shape, extra=extra, args=args, nsteps=nsteps, body=body,
+                       boundary=boundary, group=group,
                        every=max(nsteps, 1), processors=processors, dx=DX, rho=RHO, volume=VOLUME, delta=DELTA,
                        skin=0.3 * DX)
 
@@ -86,11 +94,15 @@ def read_local(path):
     return np.array([[float(w) for w in l.split()] for l in lines[start + 7:start + 7 + n]])
 
 
-def components(x, cutoff):
-    """Connected sets of the graph joining particles closer than cutoff: one label per
-    particle (the index of the set's first particle)."""
+def components(x, cutoff, period_x=None):
+    """Connected sets of the graph joining particles closer than cutoff (by minimum image
+    along x if period_x is given): one label per particle (the index of the set's first
+    particle)."""
     n = len(x)
-    d2 = ((x[:, None, :] - x[None, :, :]) ** 2).sum(axis=-1)
+    d = x[:, None, :] - x[None, :, :]
+    if period_x:
+        d[..., 0] -= period_x * np.rint(d[..., 0] / period_x)
+    d2 = (d**2).sum(axis=-1)
     adj = d2 <= cutoff**2
     label = -np.ones(n, dtype=int)
     for s in range(n):
@@ -177,6 +189,44 @@ def test_large_keyword_changes_only_the_large_counts(tmp_path):
     thermo, atoms, _ = fragment_run(tmp_path, extra=LOOSE_DECK, args="large 0")
     vec = vector(thermo)
     assert vec[0] == 5 and vec[1] == 5 and vec[4] == 1.0 and vec[5] == 4
+
+
+def test_periodic_bar_cut_once_stays_one_fragment(tmp_path):
+    # cut across the middle, the bar is still joined through the periodic boundary in x
+    for np_ in (1, 3):
+        thermo, atoms, local = fragment_run(tmp_path / f"np{np_}", np_, body=BAR,
+                                            boundary="p s s", shape=CUT)
+        sets = components(positions(atoms), DELTA, period_x=BAR_LENGTH)
+        vec = check_against_graph(thermo, atoms, local, sets)
+        assert vec[0] == 1 and vec[1] == 1
+        # without the periodic image the graph would have two parts
+        assert len(set(components(positions(atoms), DELTA))) == 2
+
+
+def test_periodic_bar_cut_twice_is_two_fragments(tmp_path):
+    # the lattice planes x >= 13 removed too: 4 spacings from x = 12 to the image of x = -16
+    shape = (CUT + "\nregion ends block 12.5 INF INF INF INF INF units lattice\n"
+             "delete_atoms region ends")
+    for np_ in (1, 3):
+        thermo, atoms, local = fragment_run(tmp_path / f"np{np_}", np_, body=BAR,
+                                            boundary="p s s", shape=shape)
+        sets = components(positions(atoms), DELTA, period_x=BAR_LENGTH)
+        vec = check_against_graph(thermo, atoms, local, sets)
+        assert vec[0] == 2 and vec[1] == 2
+
+
+def test_group_limits_the_fragments(tmp_path):
+    # the left part of an intact disc: bonds to particles outside the group do not count,
+    # and those particles get fragment ID 0 and no share of the mass
+    extra = ("region left block INF -0.5 INF INF INF INF units lattice\n"
+             "group left region left")
+    for np_ in (1, 2):
+        thermo, atoms, _ = fragment_run(tmp_path / f"np{np_}", np_, extra=extra, group="left")
+        inside = atoms["x"] < -0.5 * DX
+        assert 0 < inside.sum() < len(inside)
+        assert np.all(atoms["c_F"][~inside] == 0)
+        assert np.all(atoms["c_F"][inside] == atoms["id"][inside].min())
+        assert list(vector(thermo)) == [1, 1, 1.0, 0.0, 1.0, 0]
 
 
 def tear(workdir, np_, processors=""):
