@@ -255,8 +255,8 @@ void ComputePeriFragments::fragment_statistics()
       error->one(FLERR, "Compute peri/fragments: too many fragments to gather on one rank");
     all.resize(total);
   }
-  MPI_Gatherv(mine.data(), nmine, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-              MPI_DOUBLE, 0, world);
+  MPI_Gatherv(mine.data(), nmine, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+              0, world);
 
   if (me == 0) {
     std::vector<PeriShpb::FragmentPiece> pieces(all.size() / 3);

@@ -38,16 +38,16 @@ class ComputePeriFragments : public Compute {
  protected:
   std::string fix_id;    // empty: the first fix peri/dg
   class FixPeriDG *fix_dg;
-  double large;          // mass share above which a fragment is large
-  int nmax;              // length of the per-atom arrays
-  tagint *label;         // fragment label of owned and ghost atoms, 0 outside the group
-  int *root;             // union-find parent over owned and ghost atoms
-  double *fragment;      // per-atom output
-  int changed;           // set by unpack_reverse_comm when an owned label went down
-  int nlocal_rows;       // rows of array_local (rank 0 only)
+  double large;        // mass share above which a fragment is large
+  int nmax;            // length of the per-atom arrays
+  tagint *label;       // fragment label of owned and ghost atoms, 0 outside the group
+  int *root;           // union-find parent over owned and ghost atoms
+  double *fragment;    // per-atom output
+  int changed;         // set by unpack_reverse_comm when an owned label went down
+  int nlocal_rows;     // rows of array_local (rank 0 only)
   double **rows;
-  bigint label_step;     // timestep of the last labelling, -1 if none
-  bigint stats_step;     // timestep of the last statistics, -1 if none
+  bigint label_step;    // timestep of the last labelling, -1 if none
+  bigint stats_step;    // timestep of the last statistics, -1 if none
 
   void label_fragments();
   void fragment_statistics();

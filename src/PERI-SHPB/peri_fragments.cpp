@@ -16,8 +16,9 @@ std::vector<FragmentPiece> merge_fragments(std::vector<FragmentPiece> pieces)
     if (!(p.mass >= 0.0) || p.count < 0)
       throw std::invalid_argument("fragment " + std::to_string(p.label) +
                                   " has a negative (or NaN) mass or particle count");
-  std::sort(pieces.begin(), pieces.end(),
-            [](const FragmentPiece &a, const FragmentPiece &b) { return a.label < b.label; });
+  std::sort(pieces.begin(), pieces.end(), [](const FragmentPiece &a, const FragmentPiece &b) {
+    return a.label < b.label;
+  });
   std::vector<FragmentPiece> out;
   for (const auto &p : pieces) {
     if (!out.empty() && out.back().label == p.label) {

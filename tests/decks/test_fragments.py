@@ -72,10 +72,9 @@ BAR_LENGTH = 32 * DX
 
 def deck(shape="", extra="", args="", nsteps=0, processors="", body=DISC, boundary="s s s",
          group="all"):
-    return DECK.format(shape=shape, extra=extra, args=args, nsteps=nsteps, body=body,
-                       boundary=boundary, group=group,
-                       every=max(nsteps, 1), processors=processors, dx=DX, rho=RHO, volume=VOLUME, delta=DELTA,
-                       skin=0.3 * DX)
+    return DECK.format(shape=shape, extra=extra, args=args, nsteps=nsteps, every=max(nsteps, 1),
+                       body=body, boundary=boundary, group=group, processors=processors, dx=DX,
+                       rho=RHO, volume=VOLUME, delta=DELTA, skin=0.3 * DX)
 
 
 def fragment_run(workdir, np_=1, **kw):

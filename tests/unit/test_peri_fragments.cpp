@@ -91,8 +91,8 @@ TEST(PeriFragments, ThresholdIsStrict)
 
 TEST(PeriFragments, TwoEqualHalves)
 {
-  const auto s = fragment_statistics(merge_fragments({piece(1, 5.0, 50), piece(51, 5.0, 50)}),
-                                     0.05);
+  const auto s =
+      fragment_statistics(merge_fragments({piece(1, 5.0, 50), piece(51, 5.0, 50)}), 0.05);
   EXPECT_EQ(s.nfragments, 2);
   EXPECT_EQ(s.nlarge, 2);
   EXPECT_DOUBLE_EQ(s.largest_share, 0.5);
