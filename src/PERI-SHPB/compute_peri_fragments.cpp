@@ -51,12 +51,8 @@ ComputePeriFragments::ComputePeriFragments(LAMMPS *lmp, int narg, char **arg) :
   while (iarg < narg) {
     if (strcmp(arg[iarg], "fix") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute peri/fragments fix", error);
+      // looked up at init(): the pair style creates its fix peri/dg (PERI_DG) only then
       fix_id = arg[iarg + 1];
-      if (!modify->get_fix_by_id(fix_id))
-        error->all(FLERR,
-                   "Compute peri/fragments fix ID '{}' does not exist: define the fix peri/dg "
-                   "before the compute, or leave out 'fix' to use the first fix peri/dg",
-                   fix_id);
       iarg += 2;
     } else if (strcmp(arg[iarg], "large") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute peri/fragments large", error);
@@ -112,7 +108,10 @@ void ComputePeriFragments::init()
   } else {
     fix = modify->get_fix_by_id(fix_id);
     if (!fix)
-      error->all(FLERR, "Compute peri/fragments fix ID '{}' does not exist (any more)", fix_id);
+      error->all(FLERR,
+                 "Compute peri/fragments fix ID '{}' does not exist: give the ID of a fix "
+                 "peri/dg, or leave out 'fix' to use the first fix peri/dg",
+                 fix_id);
   }
   fix_dg = dynamic_cast<FixPeriDG *>(fix);
   if (!fix_dg || strcmp(fix->style, "peri/dg") != 0)

@@ -1,7 +1,8 @@
 """compute peri/fragments: fragment IDs, counts and mass shares of thin discs that are intact,
 cut in two, torn in two by velocity, or joined by loose particles, checked against the
-connected sets of the horizon graph computed here; the same results with 1, 2 and 3 ranks,
-including fragments that cross rank boundaries more than once; clear errors for bad input."""
+connected sets of the horizon graph computed here; the same results with 1, 2 and 3 ranks
+(and 4 on a 2 x 2 grid), including a fragment that crosses rank boundaries more than once;
+periodic images; a subgroup; clear errors for bad input."""
 
 import numpy as np
 import pytest
@@ -183,6 +184,18 @@ def test_loose_particles_are_isolated_fragments(tmp_path):
     assert np.sum(atoms["f_PD[4]"] == 0) == len(LOOSE)
 
 
+def test_uses_the_fix_the_pair_style_creates(tmp_path):
+    # no fix peri/dg in the input: pair_style peri/pmb/rate makes PERI_DG, the compute finds it
+    text = deck(shape=CUT).replace("fix             PD all peri/dg\n", "")
+    text = text.replace("fix PD large 0.6", "fix PERI_DG large 0.6")
+    text = text.replace(" f_PD[2]", "").replace(" f_PD[4]", "")
+    assert "peri/dg" not in text
+    res = run_ok(text, tmp_path)
+    thermo = {k: v[-1] for k, v in res.thermo().items()}
+    assert list(vector(thermo)) == [2, 2, 0.5, 0.5, 1.0, 0]
+    assert thermo["c_H[2]"] == 0
+
+
 def test_large_keyword_changes_only_the_large_counts(tmp_path):
     # 4 loose particles of 1/1305 each: with large 0 they count as large too
     thermo, atoms, _ = fragment_run(tmp_path, extra=LOOSE_DECK, args="large 0")
@@ -259,24 +272,28 @@ CASES = {
     "intact": dict(),
     "cut": dict(shape=CUT),
     "loose": dict(extra=LOOSE_DECK),
-    # three slabs along x: both arms of the C pass the rank boundaries, the label of the
-    # smallest ID travels around through all three ranks
-    "C across 3 slabs": dict(shape=C_SHAPE, processors="processors * 1 1"),
-    "C on a 2d grid": dict(shape=C_SHAPE, processors="processors * * 1"),
+    # slabs along x: the two arms of the C meet only through the other ranks, so the label
+    # of the smallest ID has to travel around the C through all of them
+    "C across x slabs": dict(shape=C_SHAPE, processors="processors * 1 1"),
+    # slabs along y: the middle rank holds the back of the C and two stubs of its arms
+    "C across y slabs": dict(shape=C_SHAPE, processors="processors 1 * 1"),
+    # 2 x 2 ranks with 4 (oversubscribed)
+    "C on a 2d grid": dict(shape=C_SHAPE, processors="processors * * 1", ranks=(1, 4)),
 }
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_ranks_agree(tmp_path, case):
-    kw = CASES[case]
+    kw = dict(CASES[case])
+    ranks = kw.pop("ranks", (1, 2, 3))
     results = {}
-    for np_ in (1, 2, 3):
+    for np_ in ranks:
         thermo, atoms, local = fragment_run(tmp_path / f"np{np_}", np_, **kw)
         vec = check_against_graph(thermo, atoms, local, components(positions(atoms), DELTA))
         results[np_] = (vec, site_partition(atoms))
     if case.startswith("C"):
         assert results[1][0][0] == 1, "the C must be one fragment"
-    for np_ in (2, 3):
+    for np_ in ranks[1:]:
         assert np.array_equal(results[np_][0], results[1][0]), f"np {np_} vector"
         assert results[np_][1] == results[1][1], f"np {np_} partition"
 
