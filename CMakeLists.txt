@@ -37,7 +37,8 @@ add_library(peri_shpb_kernels STATIC
   src/PERI-SHPB/shpb_pulse.cpp
   src/PERI-SHPB/shpb_bar_solver.cpp
   src/PERI-SHPB/shpb_bar_properties.cpp
-  src/PERI-SHPB/shpb_dispersion.cpp)
+  src/PERI-SHPB/shpb_dispersion.cpp
+  src/PERI-SHPB/peri_fragments.cpp)
 target_include_directories(peri_shpb_kernels PUBLIC src/PERI-SHPB ${FFTW3_INCLUDE_DIR})
 target_link_libraries(peri_shpb_kernels PUBLIC ${FFTW3_LIBRARY})
 
@@ -47,7 +48,8 @@ add_library(perishpbplugin MODULE
   src/PERI-SHPB/pair_peri_pmb_rate.cpp
   src/PERI-SHPB/fix_peri_dg.cpp
   src/PERI-SHPB/fix_shpb_bar.cpp
-  src/PERI-SHPB/compute_shpb_gauge.cpp)
+  src/PERI-SHPB/compute_shpb_gauge.cpp
+  src/PERI-SHPB/compute_peri_fragments.cpp)
 target_include_directories(perishpbplugin PRIVATE ${LAMMPS_SOURCE_DIR} src/PERI-SHPB)
 target_compile_definitions(perishpbplugin PRIVATE LAMMPS_SMALLBIG)
 target_link_libraries(perishpbplugin PRIVATE peri_shpb_kernels MPI::MPI_CXX)
