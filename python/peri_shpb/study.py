@@ -62,6 +62,7 @@ SPECIMEN_E_PA, SPECIMEN_NU = 500e9, 0.25
 SOUND_SPEED = math.sqrt(500e9 / 4750.0)
 CFL = 0.5                            # brazil.include's default time step, dx/c0 units
 DUMP_INTERVAL_S = 1e-6               # damage dumps of the fitted-law runs
+POST_FAILURE_S = 10e-6               # fitted-law runs go on after failure: the crack runs through
 
 
 @dataclass
@@ -106,6 +107,13 @@ def deck_for(rate: float) -> tuple[Path, dict]:
 def time_to_peak_estimate(test: StudyTest) -> float:
     """Elastic estimate: the centre strain at the peak is sigma (1 + 3 nu) / E."""
     return test.peak_MPa * 1e6 * (1 + 3 * SPECIMEN_NU) / (SPECIMEN_E_PA * test.rate)
+
+
+def numbers(line: str):
+    try:
+        return [float(v) for v in line.split()]
+    except ValueError:
+        return None
 
 
 def fmt(value: float) -> str:
@@ -191,7 +199,7 @@ class RunCache:
         tmax = min(PULSE_DURATION_S, 2.0 * time_to_peak_estimate(test) + 15e-6)
         variables.update(dx=self.dx, amp=amplitude, gc=gc, dur=PULSE_DURATION_S, tmax=tmax,
                          cfl=CFL, ndump=max(1, round(DUMP_INTERVAL_S / dt)) if dumps
-                         else 10 ** 9)
+                         else 10 ** 9, tpost=POST_FAILURE_S if dumps else 0.0)
         log, wall = run_deck(deck, workdir, variables, nranks=self.ranks, quiet=True)
         test_data = assemble_test(workdir, test.rate)
         write_test(workdir, test_data)
@@ -199,10 +207,11 @@ class RunCache:
         write_reduction(reduction, workdir)
         summary = summary_dict(reduction)
         # the thermo lines: step time P1 P2 sigma broken
-        steps = [int(m) for m in re.findall(r"^\s+(\d+)(?:\s+\S+){5}\s*$", log, re.M)]
+        thermo = np.array([row for row in (numbers(line) for line in re.findall(
+            r"^\s+\d+(?:\s+\S+){5}\s*$", log, re.M)) if row is not None])
         particles = int(re.search(r"Created (\d+) atoms", log).group(1))
         bonds = int(re.search(r"fix peri/dg: (\d+) bonds", log).group(1))
-        final_step = max(steps) if steps else 0
+        final_step = int(thermo[-1, 0]) if len(thermo) else 0
         run = Run(rate=test.rate, amplitude_Pa=amplitude, gc=gc, stage=stage,
                   directory=str(workdir.relative_to(self.root)),
                   strain_rate_per_s=summary["strain_rate_per_s"] or float("nan"),
@@ -210,7 +219,7 @@ class RunCache:
                   time_to_peak_s=summary["time_to_peak_s"],
                   equilibrium_ratio_at_peak=summary["equilibrium_ratio_at_peak"],
                   particles=particles, bonds=bonds, wall_s=wall, steps=final_step,
-                  failed=final_step * dt < 0.999 * tmax)
+                  failed=bool(len(thermo) and thermo[-1, 4] < 0.2 * thermo[:, 4].max()))
         tmp = result_file.with_suffix(".tmp")
         tmp.write_text(json.dumps(asdict(run), indent=2) + "\n")
         tmp.replace(result_file)                # result.json appears only when complete
