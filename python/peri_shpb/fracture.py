@@ -15,10 +15,10 @@ be checked on built cases (tests/python/test_fracture.py).
   damaged particles' (x, y) positions in the central band, 0 to 90 degrees; the paper's
   main crack runs along the loading direction (angle near 0).
 - fragments: from the fragment IDs of compute peri/fragments; a fragment is large when it
-  holds at least LARGE_SHARE (5%) of the particles (all particles have the same volume in
+  holds more than LARGE_SHARE (5%) of the particles (the compute's default) (all particles have the same volume in
   these decks, so this is the mass share).
-- damage onset: where the first damaged particles appear, as |y|/R of their mean position:
-  near 1 at the contact ends, near 0 at the centre.
+- damage onset: where the first damaged particles appear, as the mean of their |y|/R:
+  near 1 at the contact ends (either or both), near 0 at the centre.
 """
 
 from __future__ import annotations
@@ -75,19 +75,19 @@ def fragment_sizes(fragment_ids: np.ndarray) -> np.ndarray:
 def fragment_measures(fragment_ids: np.ndarray, large_share: float = LARGE_SHARE) -> dict:
     sizes = fragment_sizes(fragment_ids)
     total = sizes.sum()
-    large = sizes[sizes >= large_share * total]
+    large = sizes[sizes > large_share * total]
     return {"fragments": int(sizes.size), "large_fragments": int(large.size),
             "large_fragment_shares": [float(s / total) for s in large],
             "isolated_particles": int(np.count_nonzero(sizes == 1))}
 
 
 def damage_onset(frames, radius: float, threshold: float = DAMAGED):
-    """(step, |y|/R of the mean position of the damaged particles) for the first frame with
+    """(step, mean |y|/R of the damaged particles, their number) for the first frame with
     any damaged particle; None when no frame has one. `frames` are (step, columns)."""
     for step, cols in frames:
         mask = damaged_mask(cols["damage"], threshold)
         if mask.any():
-            return step, float(abs(np.mean(cols["y"][mask])) / radius), int(mask.sum())
+            return step, float(np.mean(np.abs(cols["y"][mask])) / radius), int(mask.sum())
     return None
 
 

@@ -177,8 +177,10 @@ class Run:
 class RunCache:
     """Runs of the study, each in its own directory, reused when already done."""
 
-    def __init__(self, root: Path, dx: float, ranks: int, progress: Progress):
-        self.root, self.dx, self.ranks, self.progress = Path(root), dx, ranks, progress
+    def __init__(self, root: Path, resolution: str, ranks: int, progress: Progress):
+        self.root, self.resolution, self.ranks, self.progress = Path(root), resolution, ranks, \
+            progress
+        self.dx = RESOLUTIONS[resolution]
 
     def directory(self, rate: float, stage: str, amplitude: float, gc: float) -> Path:
         return self.root / "runs" / f"{rate:g}" / f"{stage}-{fmt(amplitude / 1e6)}MPa-{fmt(gc)}"
@@ -254,18 +256,18 @@ def best_run(runs: list[Run], test: StudyTest) -> Run:
     return min(runs, key=distance)
 
 
-# Starting point of the inversion. PMB strength goes like sqrt(G_c / delta), so G_c is
-# started at G_REF (peak / PEAK_REF)^2 (delta / DELTA_REF), constants from a quick-resolution
-# study; the pulse at about 10 MPa per 1/s for a 200 us half-sine, a little more at higher
-# rates. Only a start: the iteration owns the answer.
-G_REF, PEAK_REF, DELTA_REF, PULSE_PER_RATE = 2100.0, 230.85, 1.5e-3, 10e6
+# Starting point of the inversion, per resolution: G_c = G_START (peak / 230.85 MPa)^2 (PMB
+# strength goes like sqrt(G_c)) and a pulse of PULSE_START per 1/s of the test's rate, both
+# read off earlier studies at that resolution (finer ones start from 'default'). Only a
+# start: the iteration owns the answer, the start only sets how many runs it takes.
+STARTS = {"quick": (2100.0, 10e6), "default": (551.0, 5.8e6)}
 PRIOR_JACOBIAN = np.array([[1.0, 0.0],     # d ln rate / d (ln pulse, ln G_c)
                            [0.3, 0.45]])   # d ln peak / d (ln pulse, ln G_c)
 
 
-def inversion_start(test: StudyTest, dx: float) -> tuple[float, float]:
-    return (PULSE_PER_RATE * test.rate * (test.rate / 13.48) ** 0.13,
-            G_REF * (test.peak_MPa / PEAK_REF) ** 2 * (3 * dx / DELTA_REF))
+def inversion_start(test: StudyTest, resolution: str) -> tuple[float, float]:
+    g_start, pulse_start = STARTS.get(resolution, STARTS["default"])
+    return pulse_start * test.rate, g_start * (test.peak_MPa / 230.85) ** 2
 
 
 def response_plane(xs: np.ndarray, fs: np.ndarray):
@@ -293,7 +295,7 @@ def inversion_stage(cache: RunCache, test: StudyTest) -> list[Run]:
     the third a Newton step with its secant update, every later one the root of the
     least-squares plane through all runs (response_plane), each taken from the best run so
     far and at most 0.5 in either logarithm."""
-    amp0, gc0 = inversion_start(test, cache.dx)
+    amp0, gc0 = inversion_start(test, cache.resolution)
     x = np.array([math.log(amp0), math.log(gc0)])
     target = np.array([math.log(test.rate), math.log(test.peak_MPa)])
     runs: list[Run] = []
@@ -425,7 +427,7 @@ def run_study(options: StudyOptions) -> dict:
     dx = RESOLUTIONS[options.resolution]
     jobs = options.jobs or max(1, (os.cpu_count() or 1) // options.ranks)
     progress = Progress(options.quiet)
-    cache = RunCache(out, dx, options.ranks, progress)
+    cache = RunCache(out, options.resolution, options.ranks, progress)
     results = [TestResult(t) for t in tests]
     timings = {}
     progress.say(f"study: {len(tests)} tests ({', '.join(t.label for t in tests)} 1/s), "

@@ -355,6 +355,53 @@ def write_report(out: Path, options, results, law, loo_laws, dx, timings, data_l
     return study
 
 
+def critical_stretch(gc: float, horizon: float, bulk_modulus: float = 500e9 / 1.5) -> float:
+    return math.sqrt(5.0 * gc / (9.0 * bulk_modulus * horizon))
+
+
+def gc_sentence(ratios, horizon_ratio: float) -> str:
+    """What the inverted G_c says against Eq 4.1, measured against the horizon scaling."""
+    lo, hi = min(ratios), max(ratios)
+    text = (f"The inverted G_c is {lo:.2f} to {hi:.2f} times Eq 4.1. If the disc's strength "
+            "were set by the critical stretch alone, the same peaks would call for G_c in "
+            f"proportion to the horizon, {horizon_ratio:.2f} times Eq 4.1 here. ")
+    if hi < 0.5 * horizon_ratio:
+        text += ("The inversion needs far less than that: at this discretisation the disc "
+                 "holds more per unit critical stretch than the paper's mesh, because its "
+                 "strength is also set by how many bonds cross the crack path and by how the "
+                 "load enters through the few particles at each contact (where damage starts)")
+    elif lo > 2.0 * horizon_ratio:
+        text += ("The inversion needs more than that: this discretisation is weaker per unit "
+                 "critical stretch than the paper's mesh (the contacts crush early)")
+    else:
+        text += "The inversion agrees with that scaling within a factor of two"
+    return text + (". A calibrated G_c is therefore a parameter of the model at its horizon "
+                   "and grid, not the material's fracture energy: it must be calibrated again "
+                   "when either changes, and Eq 4.1 cannot be carried over from LS-DYNA's DG "
+                   "elements to this grid without it.")
+
+
+def curvature_sentence(rows, fit) -> str:
+    """Whether the inverted values bend away from the straight line (the sign pattern of the
+    residuals at the ends and in the middle)."""
+    residual = [r["inverted_gc_J_m2"] - (fit["a_J_m2_s"] * r["strain_rate_per_s"]
+                                         + fit["b_J_m2"]) for r in rows]
+    if len(residual) < 4:
+        return "Too few tests to judge the shape of G_dc against the rate."
+    ends = residual[0] + residual[-1]
+    middle = sum(residual[1:-1]) / (len(residual) - 2)
+    if ends > 0 > middle:
+        shape = ("convex: the inverted values lie above the line at both ends and below it in "
+                 "between, as they must if the peak grows like sqrt(G_c) and nearly linearly "
+                 "with the rate, so that G_c grows like the square of the rate")
+    elif ends < 0 < middle:
+        shape = "concave: the inverted values lie below the line at both ends, above it between"
+    else:
+        shape = "without a clear curvature"
+    return (f"The residuals of the fit are {shape}; the intercept b = {fit['b_J_m2']:.0f} J/m^2 "
+            "is an extrapolation of the line to zero rate, not the quasi-static toughness.")
+
+
 def inertia_sentence(rows) -> str:
     """How much of the measured rise of the peak from the lowest to the highest rate the
     baseline (one G_c, so only inertia and loading rate) reproduces."""
@@ -425,26 +472,27 @@ def markdown(study, tests, timings, law, scale, summaries, gc_baseline, figure_f
 
     fit = study["fit"]
     scaled = study["fit_scaled_to_paper_horizon"]
+    paper_delta = study["eq_4_1"]["paper_horizon_m"]
+    ratios = [r["inverted_gc_J_m2"] / (27.13 * r["strain_rate_per_s"] + 43.80) for r in rows]
     md += ["## 3. Fit of G_dc = a rate + b", "",
            f"- fitted here: a = {fit['a_J_m2_s']:.2f} ± {fit['sigma_a']:.2f} J/m^2 per 1/s, "
            f"b = {fit['b_J_m2']:.1f} ± {fit['sigma_b']:.1f} J/m^2 (R^2 = {fit['r_squared']:.3f}, "
            f"residual RMS {fit['residual_rms_J_m2']:.0f} J/m^2)",
-           f"- the paper (Eq 4.1): a = 27.13, b = 43.80",
-           f"- fitted here and rescaled to the paper's horizon (times δ_paper/δ = "
-           f"{scaled['factor']:.3f}): a = {scaled['a_J_m2_s']:.2f} ± {scaled['sigma_a']:.2f}, "
-           f"b = {scaled['b_J_m2']:.1f} ± {scaled['sigma_b']:.1f}", "",
-           "Why they differ. In the PMB model the critical stretch is s0 = sqrt(5 G_c / "
-           "(9 K δ)) (Eq 3.5), and the disc's strength follows s0, so a peak stress pins "
-           "G_c/δ, not G_c: the same measured peaks call for a G_c proportional to the "
-           f"horizon. This study's horizon ({horizon * 1e3:.2f} mm) is "
-           f"{horizon / study['eq_4_1']['paper_horizon_m']:.2f} times the paper's, so its "
-           "calibrated G_c is larger by about that factor; the "
-           "rescaled line is the one to hold against Eq 4.1. What remains is discretisation "
-           "(a coarser grid carries the stress concentration at the contacts and the crack "
-           "tip less sharply) and the different loading (our pulse is a tuned half-sine, the "
-           "paper's the measured wave). A calibrated G_c is therefore a property of the model "
-           "at its horizon, not the material's fracture energy: it must be recalibrated "
-           "when δ changes.", ""]
+           "- the paper (Eq 4.1): a = 27.13, b = 43.80",
+           f"- fitted here, times δ_paper/δ = {scaled['factor']:.3f}: a = "
+           f"{scaled['a_J_m2_s']:.2f} ± {scaled['sigma_a']:.2f}, b = {scaled['b_J_m2']:.1f} ± "
+           f"{scaled['sigma_b']:.1f}", "",
+           table(["rate (1/s)", "inverted G_c", "Eq 4.1 G_c", "ratio", "s0 here", "s0 paper"],
+                 [[f"{r['strain_rate_per_s']:g}", f"{r['inverted_gc_J_m2']:.0f}",
+                   f"{27.13 * r['strain_rate_per_s'] + 43.80:.0f}", f"{q:.2f}",
+                   f"{critical_stretch(r['inverted_gc_J_m2'], horizon):.2e}",
+                   f"{critical_stretch(27.13 * r['strain_rate_per_s'] + 43.80, paper_delta):.2e}"]
+                  for r, q in zip(rows, ratios)]), "",
+           "s0 = sqrt(5 G_c / (9 K δ)) (Eq 3.5, K = 333 GPa) is the critical stretch each G_c "
+           f"gives at its horizon: {horizon * 1e3:.2f} mm here, {paper_delta * 1e3:.3f} mm in "
+           "the paper (1.01 times the diagonal of its 120 000 elements).", "",
+           gc_sentence(ratios, horizon / paper_delta), "",
+           curvature_sentence(rows, fit), ""]
 
     md += ["## 4. Re-simulation with the fitted law and leave-one-out", "",
            table(["rate (1/s)", "measured (MPa)", "fitted law (MPa)", "error", "LOO G_c",
@@ -501,8 +549,8 @@ def markdown(study, tests, timings, law, scale, summaries, gc_baseline, figure_f
     md += ["## 6. Fracture measures (fitted-law runs, final state)", "",
            "Damaged: damage >= 0.25. Width: x-extent (5-95%) of the damaged particles with "
            "|y| < R/2. Angle: principal axis of those particles against the loading "
-           "direction y. Large fragment: at least 5% of the particles (compute "
-           "peri/fragments). Onset: |y|/R of the first damaged particles.", "",
+           "direction y. Large fragment: more than 5% of the particles (compute "
+           "peri/fragments). Onset: mean |y|/R of the first damaged particles (dumps 1 µs apart).", "",
            table(["rate (1/s)", "damaged", "width (mm)", "crack angle", "fragments",
                   "large", "large shares", "onset |y|/R", "onset at"],
                  [[f"{r['strain_rate_per_s']:g}",
