@@ -24,6 +24,7 @@ from .lammps import ROOT, run_deck
 from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
 
 DECK = ROOT / "examples" / "shpb" / "in.shpb"
+INCLUDE = ROOT / "examples" / "brazil" / "brazil.include"
 
 # particle spacing; 'paper' has more than 100 000 particles (the paper: 120 000 elements)
 RESOLUTIONS = {"quick": 5e-4, "default": 2.5e-4, "paper": 1.5e-4}
@@ -70,11 +71,12 @@ def assemble_test(workdir: Path, rate: float | None, stride: int = 5) -> ShpbTes
 def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: int,
              duration: float, tmax: float, material: str, quiet: bool) -> RunResult:
     variables = dict(dx=dx, rate=rate, amp=amplitude, dur=duration, tmax=tmax,
-                     material=material)
+                     material=material, include=INCLUDE)
     log, wall = run_deck(DECK, workdir, variables, nranks=nranks,
                          label=f"amplitude {amplitude / 1e6:7.2f} MPa:", total_time=tmax,
                          quiet=quiet)
     shutil.copy(DECK, workdir / "in.shpb")
+    shutil.copy(INCLUDE, workdir / "brazil.include")
     test = assemble_test(workdir, rate)
     write_test(workdir, test)
     reduction = reduce_test(load_test(workdir), ReductionOptions())

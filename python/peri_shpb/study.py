@@ -270,31 +270,39 @@ def inversion_start(test: StudyTest, resolution: str) -> tuple[float, float]:
     return pulse_start * test.rate, g_start * (test.peak_MPa / 230.85) ** 2
 
 
+# What physics allows of d(ln rate, ln peak)/d(ln pulse, ln G_c); an estimate outside is
+# noise. Runs closer than MIN_SPREAD in a logarithm say nothing about the slope along it: the
+# simulated rate and peak scatter by 1-2% from run to run.
+JACOBIAN_BOUNDS = (np.array([[0.5, -0.5], [-0.5, 0.2]]), np.array([[2.0, 0.5], [1.0, 1.0]]))
+MIN_SPREAD = 0.08
+
+
+def bounded(jac: np.ndarray) -> np.ndarray:
+    return np.clip(jac, *JACOBIAN_BOUNDS)
+
+
 def response_plane(xs: np.ndarray, fs: np.ndarray):
-    """Least-squares plane f = J x + c through all runs of a test, or None where the runs
-    do not span both unknowns. The peak is a noisy function of its inputs (which bond breaks
-    first is decided by chance: runs 0.05% apart in G_c differ by 0.6% in peak), so a
+    """Least-squares plane f = J x + c through all runs of a test, or None while the runs do
+    not spread over both unknowns. The peak is a noisy function of its inputs (which bond
+    breaks first is decided by chance: runs 0.05% apart in G_c differ by 0.6% in peak), so a
     regression over every run is steadier than a secant through the last two."""
-    if len(xs) < 3:
+    if len(xs) < 3 or np.min(np.ptp(xs, axis=0)) < MIN_SPREAD:
         return None
     design = np.column_stack([xs, np.ones(len(xs))])
-    if np.linalg.cond(design) > 1e7:
-        return None
     coeffs, *_ = np.linalg.lstsq(design, fs, rcond=None)
-    jac, offset = coeffs[:2].T, coeffs[2]
-    # the signs physics gives: a harder pulse loads faster, a tougher disc holds more
-    if not (0.3 <= jac[0, 0] <= 3.0 and 0.1 <= jac[1, 1] <= 1.5):
-        return None
-    return jac, offset
+    jac = bounded(coeffs[:2].T)
+    # the offset that puts the bounded plane through the runs' centroid
+    return jac, fs.mean(axis=0) - jac @ xs.mean(axis=0)
 
 
 def inversion_stage(cache: RunCache, test: StudyTest) -> list[Run]:
     """Find (pulse amplitude, G_c) giving the measured peak within PEAK_TOL and the test's
     strain rate within RATE_TOL. Unknowns x = (ln pulse, ln G_c), residual
-    f = (ln rate/rate*, ln peak/peak*). The second run is a Newton step with PRIOR_JACOBIAN,
-    the third a Newton step with its secant update, every later one the root of the
-    least-squares plane through all runs (response_plane), each taken from the best run so
-    far and at most 0.5 in either logarithm."""
+    f = (ln rate/rate*, ln peak/peak*). Each step is a Newton step from the best run so far
+    inside a trust region (0.5 in either logarithm, halved after every run that did not
+    improve on the best), with the Jacobian of the least-squares plane through
+    all runs once they spread over both unknowns (response_plane), before that the prior
+    PRIOR_JACOBIAN with secant updates along steps long enough to measure a slope."""
     amp0, gc0 = inversion_start(test, cache.resolution)
     x = np.array([math.log(amp0), math.log(gc0)])
     target = np.array([math.log(test.rate), math.log(test.peak_MPa)])
@@ -302,6 +310,7 @@ def inversion_stage(cache: RunCache, test: StudyTest) -> list[Run]:
     xs, fs = [], []
     jac = PRIOR_JACOBIAN.copy()
     scale = np.array([RATE_TOL, PEAK_TOL])
+    radius = 0.5
     for _ in range(MAX_RUNS):
         run = cache.run(test, "inversion", math.exp(x[0]), math.exp(x[1]))
         runs.append(run)
@@ -315,17 +324,20 @@ def inversion_stage(cache: RunCache, test: StudyTest) -> list[Run]:
         plane = response_plane(np.array(xs), np.array(fs))
         if plane is not None:
             jac, offset = plane
-            goal = np.linalg.lstsq(jac, -offset, rcond=None)[0]
+            f_best = jac @ xs[best] + offset
         else:
-            if len(xs) == 2:
-                dx, df = xs[1] - xs[0], fs[1] - fs[0]
-                if dx @ dx > 1e-12:
-                    jac = jac + np.outer(df - jac @ dx, dx) / (dx @ dx)
-            goal = xs[best] - np.linalg.lstsq(jac, fs[best], rcond=None)[0]
-        x = xs[best] + np.clip(goal - xs[best], -0.5, 0.5)
-        if any(np.allclose(x, old, atol=1e-5, rtol=0) for old in xs):
-            # the model points at a run already made: try half-way to it from the best
-            x = 0.5 * (x + xs[best]) + np.array([0.0, 0.003])
+            if len(xs) >= 2:
+                dx, df = xs[-1] - xs[-2], fs[-1] - fs[-2]
+                if np.linalg.norm(dx) >= MIN_SPREAD:
+                    jac = bounded(jac + np.outer(df - jac @ dx, dx) / (dx @ dx))
+            f_best = fs[best]
+        # trust region: a step that did not give a new best run halves the next one
+        radius = 0.5 if best == len(xs) - 1 else max(0.5 * radius, 0.005)
+        step = -np.linalg.solve(jac, f_best)
+        step *= min(1.0, radius / max(np.max(np.abs(step)), 1e-12))
+        x = xs[best] + step
+        if any(np.allclose(x, old, atol=2e-3, rtol=0) for old in xs):
+            x = xs[best] + 0.5 * step          # the model points at a run already made
     return runs
 
 

@@ -195,7 +195,7 @@ def face_view(ax, cols, dx, title):
 def fig_damage(path, entries, dx, title):
     """entries: (label, columns) per panel."""
     plt = _pyplot()
-    fig, axes = plt.subplots(1, len(entries), figsize=(3.0 * len(entries) + 0.8, 3.6))
+    fig, axes = plt.subplots(1, len(entries), figsize=(max(3.0 * len(entries) + 0.8, 6.0), 3.6))
     axes = np.atleast_1d(axes)
     # fix the layout before drawing: the marker size follows from the axes' final size
     fig.subplots_adjust(left=0.02, right=0.86, top=0.82, bottom=0.03, wspace=0.08)
