@@ -47,7 +47,7 @@ INCLUDE = DECK_DIR / "brazil.include"
 DEFAULT_DATA = DECK_DIR / "data" / "tests.csv"
 
 # particle spacing (m); the horizon is 3 dx. Particles in the disc: quick 3 487, default
-# 6 809, fine 26 397, paper 129 000 (the paper used 120 000 elements); 'default' is what
+# 6 357, fine 26 397, paper 119 170 (the paper used 120 000 elements); 'default' is what
 # fits the 15-minute budget on two cores.
 RESOLUTIONS = {"quick": 5e-4, "default": 4e-4, "fine": 2.5e-4, "paper": 1.5e-4}
 
