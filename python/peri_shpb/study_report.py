@@ -263,7 +263,7 @@ def write_report(out: Path, options, results, law, loo_laws, dx, timings, data_l
     # fracture measures from the fitted-law runs
     if progress:
         progress.say("== fracture measures and figures")
-    frac, finals, onset_rows = [], {}, []
+    frac, finals = [], {}
     for test, run in zip(tests, fitted):
         run_dir = out / run.directory
         cols = final_frame(run_dir)

@@ -1,0 +1,82 @@
+"""The study's numerical parts without LAMMPS: the tests.csv reader, the linear fit and its
+standard errors, the data's own scatter, and the (pulse, G_c) inversion on a synthetic
+response with the run-to-run noise LAMMPS shows."""
+
+import math
+
+import numpy as np
+import pytest
+
+from peri_shpb import study as S
+from peri_shpb.errors import PeriShpbError
+
+
+def test_table_2_loads_with_the_papers_simulated_peaks():
+    tests = S.load_study_tests(S.DEFAULT_DATA)
+    assert [t.rate for t in tests] == [13.48, 17.91, 24.47, 29.96, 30.45, 35.17, 45.17, 53.61]
+    assert tests[0].peak_MPa == 230.85 and tests[-1].paper_peak_MPa == 503.83
+    chosen = S.load_study_tests(S.DEFAULT_DATA, [53.61, 13.48])
+    assert [t.rate for t in chosen] == [13.48, 53.61]
+    with pytest.raises(PeriShpbError, match="no test at 20 1/s"):
+        S.load_study_tests(S.DEFAULT_DATA, [20.0])
+
+
+def test_linear_fit_recovers_a_line_and_its_standard_errors():
+    rng = np.random.default_rng(3)
+    rates = np.linspace(10, 55, 8)
+    a_true, b_true, noise = 27.13, 43.80, 20.0
+    slopes, fits = [], []
+    for _ in range(400):
+        fit = S.fit_linear(rates, a_true * rates + b_true + rng.normal(0, noise, rates.size))
+        slopes.append(fit.a)
+        fits.append(fit)
+    # the reported standard error is the scatter of the slope over repeated experiments
+    assert np.std(slopes) == pytest.approx(np.mean([f.sigma_a for f in fits]), rel=0.12)
+    assert np.mean(slopes) == pytest.approx(a_true, abs=3 * np.std(slopes) / 20)
+    exact = S.fit_linear(rates, 2 * rates + 1)
+    assert (exact.a, exact.b) == pytest.approx((2.0, 1.0)) and exact.r_squared == pytest.approx(1)
+
+
+def test_straight_line_through_table_2_misses_24_47_by_about_14_percent():
+    line = S.line_through_data(S.load_study_tests(S.DEFAULT_DATA))
+    errors = dict(zip([13.48, 17.91, 24.47, 29.96, 30.45, 35.17, 45.17, 53.61],
+                      line["errors_percent"]))
+    assert errors[24.47] == pytest.approx(14.4, abs=0.1)       # the issue's "14%"
+    assert line["fit"]["max_percent"] == pytest.approx(abs(errors[24.47]))
+    assert line["leave_one_out"]["max_percent"] > line["fit"]["max_percent"]
+    assert S.error_summary([0.03, -0.04])["rms_percent"] == pytest.approx(
+        100 * math.sqrt((0.03 ** 2 + 0.04 ** 2) / 2))
+
+
+class FakeCache:
+    """Stands in for LAMMPS: rate ~ pulse (1 + small G_c term), peak ~ G_c^0.5 pulse^0.2,
+    each with the multiplicative noise the simulated gauge and peak show."""
+
+    def __init__(self, rate_scale, peak_scale, noise, seed):
+        self.resolution, self.dx = "default", 4e-4
+        self.rate_scale, self.peak_scale, self.noise = rate_scale, peak_scale, noise
+        self.rng = np.random.default_rng(seed)
+        self.calls = 0
+
+    def run(self, test, stage, amplitude, gc, dumps=False):
+        self.calls += 1
+        e1, e2 = self.rng.normal(0, self.noise, 2)
+        rate = self.rate_scale * amplitude / 6e6 * (gc / 1000) ** 0.05 * (1 + e1)
+        peak = self.peak_scale * math.sqrt(gc / 1000) * (amplitude / 2e8) ** 0.2 * (1 + e2)
+        return S.Run(rate=test.rate, amplitude_Pa=amplitude, gc=gc, stage=stage, directory="",
+                     strain_rate_per_s=rate, peak_stress_MPa=peak, time_to_peak_s=None,
+                     equilibrium_ratio_at_peak=None, particles=1, bonds=1, wall_s=0.0,
+                     steps=1, failed=True)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_inversion_reaches_both_targets_through_noise(seed):
+    test = S.StudyTest(rate=30.0, peak_MPa=360.0, label="30")
+    # a response the start guess is 40% off in peak and 25% in rate
+    cache = FakeCache(rate_scale=0.8, peak_scale=300.0 / math.sqrt(1.4), noise=0.007,
+                      seed=seed)
+    runs = S.inversion_stage(cache, test)
+    best = S.best_run(runs, test)
+    d_rate, d_peak = best.errors(test)
+    assert abs(d_rate) <= S.RATE_TOL and abs(d_peak) <= S.PEAK_TOL
+    assert len(runs) <= S.MAX_RUNS
