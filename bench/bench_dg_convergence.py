@@ -1,0 +1,94 @@
+#!/usr/bin/python3
+"""m- and delta-convergence of an elastic Brazilian disc (2d plane stress, fix peri/dg): the PD
+centre tensile stress against the classical one, for each quadrature with and without the
+energy surface correction, with the observed orders of convergence (log-log slopes).
+
+The disc, its load and the measurement are described in tests/decks/brazil_disc.py. The classical
+reference is 2 P / (pi D B) times the factor of the discrete arc load (0.988-0.993, printed).
+
+Usage: bench/bench_dg_convergence.py [--m 3 4 6] [--delta-n 10 20 40] [--json FILE]
+  m-convergence: delta = D / 20 fixed, dx = delta / m  (N = D/dx = 20 m)
+  delta-convergence: m = 4 fixed, delta = D / K for each K of --delta-n (N = 4 K)
+Each table cell is the measured error of the centre stress and, in brackets, the error the bulk
+lattice alone predicts (brazil_disc.bulk_lattice_centre_error: the square-lattice stiffness of
+the quadrature's weights, no surface, no horizon-scale gradient).
+"""
+
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "decks"))
+from brazil_disc import bulk_lattice_centre_error, observed_order, run_disc  # noqa: E402
+
+VARIANTS = [
+    ("none", "quadrature none"),
+    ("none + corr", "quadrature none correction energy"),
+    ("gauss 2", "quadrature gauss 2"),
+    ("gauss 2 + corr", "quadrature gauss 2 correction energy"),
+    ("gauss 3", "quadrature gauss 3"),
+    ("gauss 3 + corr", "quadrature gauss 3 correction energy"),
+    ("reference", "quadrature reference"),
+    ("reference + corr", "quadrature reference correction energy"),
+]
+RULE = {"none": "none", "gauss 2": 2, "gauss 3": 3, "reference": "reference"}
+
+
+def predicted(name, m):
+    base = name.replace(" + corr", "")
+    return bulk_lattice_centre_error(m, RULE[base], corrected=name.endswith("corr"))
+
+
+def table(title, label, keys, results, hs):
+    """Measured error of each run and, in brackets, the bulk-lattice prediction."""
+    print(f"\n{title}")
+    head = f"{'variant':18s}" + "".join(f"{label + '=' + str(k):>20s}" for k in keys)
+    print(head + f"{'order':>8s}")
+    for name, _ in VARIANTS:
+        errs = [results[name][k]["error"] for k in keys]
+        pred = [predicted(name, results[name][k]["m"]) for k in keys]
+        order = observed_order(hs, errs)
+        print(f"{name:18s}" + "".join(f"{e:+10.2%} ({p:+6.2%})" for e, p in zip(errs, pred)) +
+              f"{order:8.2f}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--m", type=int, nargs="+", default=[3, 4, 6, 8])
+    ap.add_argument("--m-delta-n", type=int, default=20, help="delta = D / this, for the m study")
+    ap.add_argument("--delta-n", type=int, nargs="+", default=[10, 20, 40])
+    ap.add_argument("--delta-m", type=int, default=4, help="m of the delta study")
+    ap.add_argument("--json", help="write every run's numbers here")
+    args = ap.parse_args()
+
+    cases = {(args.m_delta_n * m, m) for m in args.m} | {(args.delta_m * k, args.delta_m)
+                                                        for k in args.delta_n}
+    runs = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, fixargs in VARIANTS:
+            runs[name] = {}
+            for n, m in sorted(cases):
+                r = run_disc(Path(tmp) / f"{name.replace(' ', '_').replace('+', 'p')}_{n}_{m}",
+                             n, m, fixargs)
+                runs[name][(n, m)] = r
+                print(f"{name:16s} N={n:4d} m={m} atoms={r['natoms']:6d} "
+                      f"sigma/ref-1={r['error']:+.4%} ref/nominal={r['sigma_ref'] / r['nominal']:.4f} "
+                      f"cg={r['iterations']} ({r['stop']}, |f|/|f0|={r['fnorm_ratio']:.1e}) "
+                      f"{r['loop_time']:.1f} s", flush=True)
+
+    m_res = {name: {m: runs[name][(args.m_delta_n * m, m)] for m in args.m} for name, _ in VARIANTS}
+    table(f"m-convergence, delta = D/{args.m_delta_n} (error of the centre stress; order vs dx)",
+          "m", args.m, m_res, [1.0 / m for m in args.m])
+    d_res = {name: {k: runs[name][(args.delta_m * k, args.delta_m)] for k in args.delta_n}
+             for name, _ in VARIANTS}
+    table(f"delta-convergence, m = {args.delta_m} (order vs delta)", "D/d", args.delta_n, d_res,
+          [1.0 / k for k in args.delta_n])
+    if args.json:
+        Path(args.json).write_text(json.dumps(
+            {name: [r for r in runs[name].values()] for name in runs}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
