@@ -54,6 +54,29 @@ def table(title, label, keys, results, hs):
               f"{order:8.2f}")
 
 
+def plot(args, m_res, d_res):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for name, _ in VARIANTS:
+        style = "--" if name.endswith("corr") else "-"
+        axes[0].loglog(args.m, [abs(m_res[name][m]["error"]) for m in args.m], style, marker="o",
+                       label=name)
+        axes[1].loglog([1.0 / k for k in args.delta_n],
+                       [abs(d_res[name][k]["error"]) for k in args.delta_n], style, marker="o",
+                       label=name)
+    axes[0].set_xlabel(f"m = delta/dx (delta = D/{args.m_delta_n})")
+    axes[1].set_xlabel(f"delta/D (m = {args.delta_m})")
+    for ax in axes:
+        ax.set_ylabel("|centre stress error|")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Brazilian disc (2d plane stress): PD centre tensile stress vs classical")
+    fig.tight_layout()
+    fig.savefig(args.plot, dpi=110)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--m", type=int, nargs="+", default=[3, 4, 6, 8])
@@ -61,13 +84,19 @@ def main():
     ap.add_argument("--delta-n", type=int, nargs="+", default=[10, 20, 40])
     ap.add_argument("--delta-m", type=int, default=4, help="m of the delta study")
     ap.add_argument("--json", help="write every run's numbers here")
+    ap.add_argument("--plot", help="write a PNG of both studies here (matplotlib)")
+    ap.add_argument("--from-json", help="tabulate (and plot) the runs of an earlier --json")
     args = ap.parse_args()
 
     cases = {(args.m_delta_n * m, m) for m in args.m} | {(args.delta_m * k, args.delta_m)
                                                         for k in args.delta_n}
     runs = {}
+    if args.from_json:
+        stored = json.loads(Path(args.from_json).read_text())
+        runs = {name: {(r["n"], r["m"]): r for r in stored[name]} for name, _ in VARIANTS}
+        cases = set()
     with tempfile.TemporaryDirectory() as tmp:
-        for name, fixargs in VARIANTS:
+        for name, fixargs in (VARIANTS if cases else []):
             runs[name] = {}
             for n, m in sorted(cases):
                 r = run_disc(Path(tmp) / f"{name.replace(' ', '_').replace('+', 'p')}_{n}_{m}",
@@ -85,6 +114,8 @@ def main():
              for name, _ in VARIANTS}
     table(f"delta-convergence, m = {args.delta_m} (order vs delta)", "D/d", args.delta_n, d_res,
           [1.0 / k for k in args.delta_n])
+    if args.plot:
+        plot(args, m_res, d_res)
     if args.json:
         Path(args.json).write_text(json.dumps(
             {name: [r for r in runs[name].values()] for name in runs}, indent=1))
