@@ -135,7 +135,9 @@ FixPeriDG::~FixPeriDG()
 
 int FixPeriDG::setmask()
 {
-  return POST_NEIGHBOR | END_OF_STEP;
+  // MIN_POST_NEIGHBOR: Modify::setup_post_neighbor() calls only the fixes that ask for it
+  // under minimize; without it a minimize as the first run had no bonds at all
+  return POST_NEIGHBOR | MIN_POST_NEIGHBOR | END_OF_STEP;
 }
 
 /* ---------------------------------------------------------------------- */

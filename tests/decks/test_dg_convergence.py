@@ -65,3 +65,34 @@ def test_gauss_rules_beat_all_in_or_out_at_m6(tmp_path, fixargs, rule):
     assert abs(gauss["error"]) < 0.6 * abs(none["error"])
     for r in (gauss, none):
         assert abs(r["error"] - r["predicted"]) < 0.04
+
+
+def test_minimize_as_first_run_builds_the_family(tmp_path):
+    """The disc is relaxed by minimize; a minimize that is the first run must build the family
+    (it once had no bonds, zero energy and stopped at once)."""
+    from decks import YOUNGS, block
+    from lmprun import run_ok
+
+    deck = block(6, 6, 6, dx=1e-4, m=3.0001) + f"""
+pair_style      peri/pmb/rate
+pair_coeff      * * youngs {YOUNGS} horizon ${{delta}} gc constant 1e12
+fix             PD all peri/dg
+region          right block 4.5 INF INF INF INF INF
+region          left block INF 0.5 INF INF INF INF
+group           right region right
+group           left region left
+fix             pull right addforce 1e12 0.0 0.0
+fix             push left addforce -1e12 0.0 0.0
+fix_modify      pull energy yes
+fix_modify      push energy yes
+compute         bonds all pair peri/pmb/rate
+thermo_style    custom step pe c_bonds f_PD[3] f_PD[2]
+min_modify      dmax 1e-8
+minimize        0 1e-20 50 500
+"""
+    res = run_ok(deck, tmp_path)
+    assert "fix peri/dg: " in res.log
+    t = res.thermo()
+    assert t["f_PD[3]"][0] > 1000
+    # the bonds took up the load: stretched, none broken
+    assert t["c_bonds"][-1] > 0 and t["f_PD[2]"][-1] == 0
