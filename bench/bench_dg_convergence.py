@@ -4,9 +4,10 @@ centre tensile stress against the classical one, for each quadrature with and wi
 energy surface correction, with the observed orders of convergence (log-log slopes).
 
 The disc, its load and the measurement are described in tests/decks/brazil_disc.py. The classical
-reference is 2 P / (pi D B) times the factor of the discrete arc load (0.988-0.993, printed).
+reference is 2 P / (pi D B) times the factor of the discrete arc load (0.990-0.993 here, printed).
 
-Usage: bench/bench_dg_convergence.py [--m 3 4 6] [--delta-n 10 20 40] [--json FILE]
+Usage: bench/bench_dg_convergence.py [--m 3 4 6 8] [--delta-n 10 20 40] [--json FILE]
+                                    [--plot PNG] [--from-json FILE]
   m-convergence: delta = D / 20 fixed, dx = delta / m  (N = D/dx = 20 m)
   delta-convergence: m = 4 fixed, delta = D / K for each K of --delta-n (N = 4 K)
 Each table cell is the measured error of the centre stress and, in brackets, the error the bulk
