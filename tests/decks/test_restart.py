@@ -18,6 +18,10 @@ MODES = {
               f"* * youngs {YOUNGS} horizon ${{delta}} gc power 43.80 1000.0 0.5"),
     "variable": ("peri/pmb/rate rate v_rate",
                  f"* * material ${{root}}/potentials/ZrB2-SiC.peri ZrB2-SiC horizon ${{delta}}"),
+    # partial-volume weights and surface-correction factors are restored, not rebuilt
+    "local-gauss-corr": ("peri/pmb/rate rate local 2e-8",
+                         f"* * youngs {YOUNGS} horizon ${{delta}} gc power 43.80 1000.0 0.5",
+                         "quadrature gauss 2 correction energy"),
 }
 
 OUTPUT = """
@@ -37,13 +41,14 @@ variable        vx atom 60.0*(x>v_xm)-60.0*(x<v_xm)
 variable        vy atom 20.0*sin(PI*x/(16*${{dx}}))
 velocity        all set v_vx v_vy 0 units box
 fix             1 all nve
-fix             PD all peri/dg
+fix             PD all peri/dg {fixargs}
 timestep        {dt!r}
 """ + OUTPUT + """
 run             {n}
 write_restart   state.restart
 run             {n}
-dump            d all custom 1 final.dump id x y z vx vy fx fy f_PD[1] f_PD[2] f_PD[3]
+dump            d all custom 1 final.dump id x y z vx vy fx fy f_PD[1] f_PD[2] f_PD[3] &
+                f_PD[5] f_PD[6] f_PD[7] f_PD[8]
 dump_modify     d format float %.17g
 run             0
 """
@@ -54,10 +59,11 @@ variable        rate equal 20.0+step*0.1
 read_restart    state.restart
 neighbor        {skin!r} bin
 fix             1 all nve
-fix             PD all peri/dg
+fix             PD all peri/dg {fixargs}
 """ + OUTPUT + """
 run             {n}
-dump            d all custom 1 final.dump id x y z vx vy fx fy f_PD[1] f_PD[2] f_PD[3]
+dump            d all custom 1 final.dump id x y z vx vy fx fy f_PD[1] f_PD[2] f_PD[3] &
+                f_PD[5] f_PD[6] f_PD[7] f_PD[8]
 dump_modify     d format float %.17g
 run             0
 """
@@ -65,8 +71,9 @@ run             0
 
 @pytest.mark.parametrize("mode", sorted(MODES))
 def test_restart_continues_identically(tmp_path, mode):
-    pair, coeff = MODES[mode]
-    args = dict(pair=pair, coeff=coeff, skin=0.3 * DX, dt=DT, n=40, root=ROOT)
+    pair, coeff, *fixargs = MODES[mode]
+    args = dict(pair=pair, coeff=coeff, skin=0.3 * DX, dt=DT, n=40, root=ROOT,
+                fixargs=" ".join(fixargs))
     straight = run_ok(FIRST.format(**args), tmp_path / "straight")
     (tmp_path / "resumed").mkdir()
     shutil.copy(tmp_path / "straight" / "state.restart", tmp_path / "resumed")
@@ -84,6 +91,9 @@ def test_restart_continues_identically(tmp_path, mode):
     (_, a), = read_dump(tmp_path / "straight" / "final.dump")
     (_, b), = read_dump(tmp_path / "resumed" / "final.dump")
     assert np.array_equal(a["id"], b["id"])
-    for col in ("x", "vx", "fx", "fy", "f_PD[1]", "f_PD[2]", "f_PD[3]"):
+    if fixargs:    # the correction factors are in play (not all 1) and come back as written
+        assert a["f_PD[6]"].max() > 1.3
+    for col in ("x", "vx", "fx", "fy", "f_PD[1]", "f_PD[2]", "f_PD[3]", "f_PD[5]", "f_PD[6]",
+                "f_PD[7]", "f_PD[8]"):
         scale = max(np.max(np.abs(a[col])), 1e-300)
         assert np.max(np.abs(a[col] - b[col])) <= 1e-9 * scale, col
