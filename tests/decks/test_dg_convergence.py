@@ -14,12 +14,11 @@ The error is mostly the anisotropy of the bulk lattice sum, amplified about 2x b
 centre's stress state (sigma_yy = -3 sigma_xx), so it follows the quadrature's lattice error:
 smooth and fast for the exact cell fractions (reference), erratic for the Gauss rules, whose
 integrand is an indicator. What holds, and is asserted: the reference error falls with m at an
-order above 2; at m = 6 every partial-volume rule beats the all-in/out count; and each run's error
-is the bulk-lattice prediction (computed here from independently built weights) within 4%, the
-rest being surface and horizon-scale effects.
+order above 2, to below 1% and below the all-in/out error at m = 6; at m = 6 the Gauss rules beat
+the all-in/out count (test_dg_convergence_gauss.py); and each run's error is the bulk-lattice
+prediction (computed here from independently built weights) within 4%, the rest being surface
+and horizon-scale effects.
 """
-
-import pytest
 
 from brazil_disc import bulk_lattice_centre_error, observed_order, run_disc
 
@@ -55,15 +54,6 @@ def test_reference_quadrature_converges_in_m(tmp_path):
     assert order > 2.0
     assert err[-1] < 0.01 and err[-1] < abs(none[-1]["error"])
     for r in ref + none:
-        assert abs(r["error"] - r["predicted"]) < 0.04
-
-
-@pytest.mark.parametrize("fixargs,rule", [("quadrature gauss 2", 2), ("quadrature gauss 3", 3)])
-def test_gauss_rules_beat_all_in_or_out_at_m6(tmp_path, fixargs, rule):
-    gauss = disc(tmp_path, 6, fixargs, rule)
-    none = disc(tmp_path, 6, "quadrature none", "none")
-    assert abs(gauss["error"]) < 0.6 * abs(none["error"])
-    for r in (gauss, none):
         assert abs(r["error"] - r["predicted"]) < 0.04
 
 

@@ -11,8 +11,10 @@ Measured (DRIVE 1.15, i.e. stored energy 1.21-1.28 G_c per unit crack area):
     gauss 3                           1.047       1.142         0.992
     gauss 3 + correction energy       1.038       1.139         0.992
 
-The dissipated energy rises with the drive (crack speed): none at DRIVE 1.05/1.25/1.35/1.5:
-1.074/1.096/1.159/1.278 G_c, as the faster crack breaks bonds off the crack plane too.
+In 3d the PD-theory lattice value at m = 3 is 1.148 (none), 1.023 (gauss 3), 1.016 (exact
+fractions): see doc/fix_peri_dg.rst. The dissipated energy rises with the drive (crack speed):
+none at DRIVE 1.05/1.25/1.35/1.5: 1.074/1.096/1.159/1.278 G_c, as the faster crack breaks bonds
+off the crack plane too.
 """
 
 import pytest
