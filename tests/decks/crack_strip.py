@@ -28,7 +28,6 @@ per unit area (lattice_crack_energy_ratio), which is G_c only up to the quadratu
 """
 
 import math
-import re
 
 import numpy as np
 
@@ -127,24 +126,6 @@ def rule_of(fixargs):
     words = fixargs.split()
     q = words[words.index("quadrature") + 1] if "quadrature" in words else "none"
     return int(words[words.index("gauss") + 1]) if q == "gauss" else q
-
-
-def family(x0, m, rule):
-    """Pairs (a, b) of the reference lattice (periodic in x, period L), their offsets b - a in
-    spacings (minimum image) and weights, as fix peri/dg builds them (every particle whose cell
-    reaches into the horizon, weight > 0)."""
-    from scipy.spatial import cKDTree
-    ij = np.rint(x0 / DX).astype(int)
-    ij[:, 0] %= L
-    oi, oj, ow = lattice_weights(m, rule)
-    offsets = {(a, b): w for a, b, w in zip(oi, oj, ow) if w > 0}
-    tree = cKDTree(ij, boxsize=[L, 10 * H])
-    pairs = tree.query_pairs(r=m + math.sqrt(2) / 2 + 1e-9, output_type="ndarray")
-    d = ij[pairs[:, 1]] - ij[pairs[:, 0]]
-    d[:, 0] = (d[:, 0] + L // 2) % L - L // 2
-    w = np.array([offsets.get((a, b), 0.0) for a, b in d])
-    keep = w > 0
-    return pairs[keep], d[keep], w[keep], ij
 
 
 def measure(workdir, m, fixargs, res, eps):
