@@ -16,7 +16,6 @@ Usage: bench/bench_dg_setup.py [--n NX NY NZ] [--steps S] [--repeat K]
 
 import argparse
 import platform
-import re
 import sys
 import tempfile
 from pathlib import Path
