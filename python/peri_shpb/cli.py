@@ -140,16 +140,24 @@ def add_simulate_command(subparsers):
     parser.add_argument("--amplitude", type=float, help="first pulse amplitude to try (Pa)")
     parser.add_argument("--duration", type=float, default=100e-6, help="pulse duration (s)")
     parser.add_argument("--material", default="ZrB2-SiC", help="name in ZrB2-SiC.peri")
+    from .simulate import EFFECTS
+    parser.add_argument("--effect", action="append", default=[], metavar="NAME=VALUE",
+                        help="plant a model extension (repeatable): " + "; ".join(
+                            f"{e.name}=VALUE, {e.description} ({e.unit})"
+                            for e in EFFECTS.values()))
     parser.set_defaults(handler=run_simulate)
 
 
 def run_simulate(args) -> int:
-    from .simulate import simulate
+    from .simulate import parse_effects, simulate
+
+    effects = parse_effects(args.effect)
 
     print(f"simulate: {args.rate:g} 1/s at resolution {args.resolution}, {args.np} rank(s), "
           f"output in {args.out}", flush=True)
     result = simulate(args.rate, args.out, resolution=args.resolution, nranks=args.np,
-                      amplitude=args.amplitude, duration=args.duration, material=args.material)
+                      amplitude=args.amplitude, duration=args.duration, material=args.material,
+                      effects=effects)
     print(f"done: {result.particles} particles, {result.bonds} bonds; strain rate "
           f"{result.summary['strain_rate_per_s']:.3f} 1/s, peak splitting stress "
           f"{result.summary['peak_stress_MPa']:.1f} MPa")

@@ -34,6 +34,65 @@ SPECIMEN = dict(specimen_diameter_m=0.010, specimen_thickness_m=0.005)
 GAUGE_DISTANCE_M = 0.6
 
 
+@dataclass(frozen=True)
+class Effect:
+    """A model extension that can be planted in a simulation (and that `diagnose` fits):
+    one principal parameter in `unit`, turned into a deck variable of brazil.include."""
+    name: str
+    unit: str
+    description: str
+    variable: str
+    to_deck: object            # (value, particle spacing) -> deck value
+    lower: float               # the parameter must exceed this
+
+
+EFFECTS = {e.name: e for e in (
+    Effect("rate_gc_linear", "J/m^2 per 1/s", "G_c = a rate + 43.80 J/m^2; parameter a",
+           "gc_a", lambda v, dx: v, -1e-300),
+    Effect("rate_gc_power", "-", "G_c = 43.80 (1 + (rate / 10 1/s)^n) J/m^2; parameter n",
+           "gc_n", lambda v, dx: v, 0.0),
+    Effect("specimen_modulus", "GPa", "the specimen's Young's modulus E", "youngs",
+           lambda v, dx: v * 1e9, 0.0),
+    Effect("contact_compliance", "GPa/mm",
+           "a compliant bar-specimen interface of normal stiffness k (stress per opening); "
+           "the contact's force density per penetration is k / dx", "contact",
+           lambda v, dx: v * 1e12 / dx, 0.0),
+    Effect("bar_dispersion", "mm",
+           "Pochhammer-Chree dispersion in both bars, for an effective diameter d", "disp_d",
+           lambda v, dx: v * 1e-3, 0.0),
+)}
+
+
+def parse_effects(items) -> dict:
+    """{name: value} from NAME=VALUE strings, checked against EFFECTS."""
+    effects = {}
+    for item in items or ():
+        name, sep, text = str(item).partition("=")
+        name = name.strip()
+        if not sep or name not in EFFECTS:
+            raise PeriShpbError(f"--effect '{item}': expected NAME=VALUE with NAME one of "
+                                f"{', '.join(EFFECTS)}")
+        try:
+            value = float(text)
+        except ValueError:
+            raise PeriShpbError(f"--effect '{item}': '{text}' is not a number") from None
+        effect = EFFECTS[name]
+        if not (math.isfinite(value) and value > effect.lower):
+            raise PeriShpbError(f"--effect {name}: the value must be "
+                                f"{'>= 0' if effect.lower < 0 else '> 0'} ({effect.unit}), "
+                                f"got {value:g}")
+        if name in effects:
+            raise PeriShpbError(f"--effect {name} given twice")
+        effects[name] = value
+    if "rate_gc_linear" in effects and "rate_gc_power" in effects:
+        raise PeriShpbError("--effect rate_gc_linear and rate_gc_power both set G_c: use one")
+    return effects
+
+
+def effect_variables(effects: dict, dx: float) -> dict:
+    return {EFFECTS[n].variable: EFFECTS[n].to_deck(v, dx) for n, v in effects.items()}
+
+
 @dataclass
 class RunResult:
     amplitude_Pa: float
@@ -69,9 +128,10 @@ def assemble_test(workdir: Path, rate: float | None, stride: int = 5) -> ShpbTes
 
 
 def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: int,
-             duration: float, tmax: float, material: str, quiet: bool) -> RunResult:
+             duration: float, tmax: float, material: str, quiet: bool,
+             effects: dict | None = None) -> RunResult:
     variables = dict(dx=dx, rate=rate, amp=amplitude, dur=duration, tmax=tmax,
-                     material=material, include=INCLUDE)
+                     material=material, include=INCLUDE, **effect_variables(effects or {}, dx))
     log, wall = run_deck(DECK, workdir, variables, nranks=nranks,
                          label=f"amplitude {amplitude / 1e6:7.2f} MPa:", total_time=tmax,
                          quiet=quiet)
@@ -106,10 +166,12 @@ def next_amplitude(history: list[RunResult], target: float) -> float:
 def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 1,
              amplitude: float | None = None, duration: float = 100e-6,
              tmax: float | None = None, material: str = "ZrB2-SiC", tolerance: float = 0.02,
-             max_runs: int = 6, quiet: bool = False) -> RunResult:
+             max_runs: int = 6, quiet: bool = False, effects: dict | None = None) -> RunResult:
     """Run the test at `rate`, adjusting the pulse amplitude until the specimen gauge's strain
     rate is within `tolerance` of it; `out` ends up holding the final run in the measured-data
-    format plus summary.json, the deck, the log and damage dumps."""
+    format plus summary.json, the deck, the log and damage dumps. `effects` ({name: value},
+    see EFFECTS) plant model extensions; the law of an rate_gc_* effect replaces the
+    material's."""
     if resolution not in RESOLUTIONS:
         raise PeriShpbError(f"unknown resolution '{resolution}': use {', '.join(RESOLUTIONS)}")
     if rate <= 0:
@@ -124,7 +186,7 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
     history: list[RunResult] = []
     for k in range(max_runs):
         result = run_once(amp, dx, rate, runs_dir / f"run{k + 1}", nranks, duration, tmax,
-                          material, quiet)
+                          material, quiet, effects)
         history.append(result)
         got = result.summary["strain_rate_per_s"]
         if not quiet:
@@ -142,6 +204,8 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
     info = dict(best.summary, resolution=resolution, particle_spacing_m=dx,
                 particles=best.particles, bonds=best.bonds, pulse_amplitude_Pa=best.amplitude_Pa,
                 pulse_duration_s=duration, target_strain_rate_per_s=rate,
+                effects={n: dict(value=v, unit=EFFECTS[n].unit)
+                         for n, v in (effects or {}).items()},
                 rate_within_tolerance=abs(best.summary["strain_rate_per_s"] / rate - 1) <= tolerance,
                 runs=[dict(amplitude_Pa=r.amplitude_Pa, **r.summary, wall_s=r.wall_s)
                       for r in history])

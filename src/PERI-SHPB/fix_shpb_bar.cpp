@@ -37,7 +37,8 @@ static constexpr double DISPERSION_LEAD = 0.05;
 
 FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), role(INCIDENT), axis(0), side(1), far_end(FAR_FREE), dispersion(0),
-    poisson_dispersion(0.3), face0(0.0), face_given(0), center{0.0, 0.0}, center_given(0),
+    dispersion_diameter(0.0), poisson_dispersion(0.3), face0(0.0), face_given(0),
+    center{0.0, 0.0}, center_given(0),
     stiffness(0.0), stiffness_used(0.0), lead(-1.0), geometry_done(0), ff_steps(0), ff_done(0), offset(0.0),
     force_last(0.0), contact_energy(0.0), ncontact(0.0)
 {
@@ -139,6 +140,13 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
       need(2, "dispersion");
       dispersion = utils::logical(FLERR, arg[iarg + 1], false, lmp);
       iarg += 2;
+    } else if (key == "dispersion_diameter") {
+      need(2, "dispersion_diameter");
+      dispersion_diameter = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (dispersion_diameter <= 0.0)
+        error->all(FLERR, "Fix shpb/bar dispersion_diameter must be > 0, got {}",
+                   dispersion_diameter);
+      iarg += 2;
     } else if (key == "output") {
       need(2, "output");
       output_file = arg[iarg + 1];
@@ -147,7 +155,7 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR,
                  "Unknown fix shpb/bar keyword '{}' (known: side file bar length diameter "
                  "density youngs poisson pulse far_end gauge face center stiffness lead "
-                 "dispersion output)",
+                 "dispersion dispersion_diameter output)",
                  key);
     }
   }
@@ -336,7 +344,7 @@ void FixShpbBar::build_bar()
 void FixShpbBar::dispersed_pulse(double distance, std::vector<double> &t,
                                  std::vector<double> &s) const
 {
-  PeriShpb::PochhammerChreeDispersion pc(props.poisson, 0.5 * props.diameter, props.wave_speed());
+  PeriShpb::PochhammerChreeDispersion pc(props.poisson, dispersion_radius(), props.wave_speed());
   const auto &group = pc.table_group_velocity_ratio();
   const double slowest = props.wave_speed() * *std::min_element(group.begin(), group.end());
   const double lag = distance * (1.0 / slowest - 1.0 / props.wave_speed());
@@ -646,8 +654,7 @@ void FixShpbBar::write_gauges()
     // gauge is the pulse dispersed over L - a; it is computed from the pulse itself, since
     // undoing the last a of the solver's (whole-bar) dispersion would need its record beyond
     // the end of the run. Far-end reflections on a transmitted bar are left undispersed.
-    PeriShpb::PochhammerChreeDispersion pc(props.poisson, 0.5 * props.diameter,
-                                           props.wave_speed());
+    PeriShpb::PochhammerChreeDispersion pc(props.poisson, dispersion_radius(), props.wave_speed());
     const auto &time = ext.gauge(0).time;
     for (int g = 0; g < ng; g++) {
       const double a = gauge_distance[g];

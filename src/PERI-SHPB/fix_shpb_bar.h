@@ -61,6 +61,7 @@ class FixShpbBar : public Fix {
   std::vector<double> gauge_distance;
   int far_end;
   int dispersion;
+  double dispersion_diameter;    // diameter of the dispersion relation; 0 = the bar's
   double poisson_dispersion;
   double face0;          // reference face position along the axis
   int face_given;
@@ -87,6 +88,10 @@ class FixShpbBar : public Fix {
   void dispersed_pulse(double, std::vector<double> &, std::vector<double> &) const;
   void transverse_axes(int &t1, int &t2) const;
   bool in_cross_section(const double *) const;
+  double dispersion_radius() const
+  {
+    return 0.5 * (dispersion_diameter > 0.0 ? dispersion_diameter : props.diameter);
+  }
   void apply_contact(double, double *);
 };
 
