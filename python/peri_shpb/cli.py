@@ -134,7 +134,10 @@ def add_simulate_command(subparsers):
                     "specimen gauge sees the target strain rate within 2%%. DIR ends up in the "
                     "measured-data format plus summary.json, the deck, the log and damage dumps.")
     parser.add_argument("--rate", type=float, required=True, help="target strain rate (1/s)")
-    parser.add_argument("--resolution", choices=["quick", "default", "paper"], default="default")
+    from .simulate import RESOLUTIONS
+    parser.add_argument("--resolution", choices=list(RESOLUTIONS), default="default",
+                        help="particle spacing: " + ", ".join(
+                            f"{k} {v * 1e3:g} mm" for k, v in RESOLUTIONS.items()))
     parser.add_argument("--out", type=Path, required=True, metavar="DIR")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks (default 1)")
     parser.add_argument("--amplitude", type=float, help="first pulse amplitude to try (Pa)")

@@ -26,8 +26,9 @@ from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
 DECK = ROOT / "examples" / "shpb" / "in.shpb"
 INCLUDE = ROOT / "examples" / "brazil" / "brazil.include"
 
-# particle spacing; 'paper' has more than 100 000 particles (the paper: 120 000 elements)
-RESOLUTIONS = {"quick": 5e-4, "default": 2.5e-4, "paper": 1.5e-4}
+# particle spacing (m) of the disc, shared with `study`; the horizon is 3 dx. Particles:
+# quick 3 487, default 6 357, fine 26 397, paper 119 170 (the paper used 120 000 elements).
+RESOLUTIONS = {"quick": 5e-4, "default": 4e-4, "fine": 2.5e-4, "paper": 1.5e-4}
 
 BAR = dict(bar_youngs_modulus_Pa=190e9, bar_density_kg_m3=7850.0, bar_diameter_m=0.019)
 SPECIMEN = dict(specimen_diameter_m=0.010, specimen_thickness_m=0.005)

@@ -39,16 +39,12 @@ from .data import load_summary, load_test, write_test
 from .errors import PeriShpbError
 from .lammps import ROOT, run_deck
 from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
-from .simulate import assemble_test
+from .simulate import RESOLUTIONS, assemble_test  # noqa: F401 (RESOLUTIONS: cli)
 
 DECK_DIR = ROOT / "examples" / "brazil"
 INCLUDE = DECK_DIR / "brazil.include"
 DEFAULT_DATA = DECK_DIR / "data" / "tests.csv"
 
-# particle spacing (m); the horizon is 3 dx. Particles in the disc: quick 3 487, default
-# 6 357, fine 26 397, paper 119 170 (the paper used 120 000 elements); 'default' is what
-# fits the 15-minute budget on two cores.
-RESOLUTIONS = {"quick": 5e-4, "default": 4e-4, "fine": 2.5e-4, "paper": 1.5e-4}
 
 GC_BASELINE = 43.80                  # J/m^2: K_IC = 4.68 MPa m^0.5 through Eq 3.12
 EQ_4_1 = (27.13, 43.80)              # the paper's fitted law G_dc = a rate + b
