@@ -39,7 +39,7 @@ from .data import load_summary, load_test, write_test
 from .errors import PeriShpbError
 from .lammps import ROOT, run_deck
 from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
-from .simulate import RESOLUTIONS, assemble_test  # noqa: F401 (RESOLUTIONS: cli)
+from .simulate import RESOLUTIONS, assemble_test
 
 DECK_DIR = ROOT / "examples" / "brazil"
 INCLUDE = DECK_DIR / "brazil.include"
@@ -459,7 +459,8 @@ def run_study(options: StudyOptions) -> dict:
     stage("inversion", 4 * len(tests), do_inversion)
     stage("baseline", len(tests), do_baseline)
 
-    # 3. the fit
+    # the fit, and the leave-one-out fits; a line can go below zero at low rates and G_c must
+    # stay positive: such a prediction runs at 1 J/m^2
     start = time.time()
     inverted = [best_run(r.inversion, r.test) for r in results]
     rates = np.array([t.rate for t in tests])
