@@ -49,3 +49,17 @@ def test_the_53_61_deck_reproduces_the_measured_peak(tmp_path):
     reduction = reduce_test(load_test(tmp_path))
     assert reduction.peak_stress_MPa == pytest.approx(TABLE_2["53.61"], rel=0.01)
     assert reduction.strain_rate_per_s == pytest.approx(53.61, rel=0.03)
+
+
+def test_single_particle_poles_weaken_the_disc(tmp_path):
+    """The cause of the grid dependence of the calibrated G_c (doc/study.rst): at 0.4 mm the
+    poles are flats of 7 particles a layer; shifted half a spacing along y, each pole is one
+    particle, and the same G_c and pulse split the disc at about half the stress."""
+    peaks = {}
+    for shift in (0, 0.5):
+        workdir = tmp_path / f"shift{shift}"
+        log = run_deck("53.61", workdir, ("tpost", 0), ("lattice_oy", shift))
+        write_test(workdir, assemble_test(workdir, 53.61))
+        peaks[shift] = reduce_test(load_test(workdir)).peak_stress_MPa
+        assert ("6409 atoms" if shift else "6357 atoms") in log
+    assert peaks[0.5] < 0.7 * peaks[0]
