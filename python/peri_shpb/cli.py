@@ -133,7 +133,13 @@ def add_simulate_command(subparsers):
         description="Run examples/shpb/in.shpb, choosing the pulse amplitude so that the "
                     "specimen gauge sees the target strain rate within 2%%. DIR ends up in the "
                     "measured-data format plus summary.json, the deck, the log and damage dumps.")
-    parser.add_argument("--rate", type=float, required=True, help="target strain rate (1/s)")
+    parser.add_argument("--rate", type=float,
+                        help="target strain rate (1/s); with --incident, the rate the G_c law "
+                             "is evaluated at (default: the test's)")
+    parser.add_argument("--incident", type=Path, metavar="TESTDIR",
+                        help="drive one run by the incident wave of this measured test "
+                             "(gauges.csv + test.json) instead of tuning a half-sine; DIR gets "
+                             "comparison.json (features and waveform residuals)")
     from .simulate import RESOLUTIONS
     parser.add_argument("--resolution", choices=list(RESOLUTIONS), default="default",
                         help="particle spacing: " + ", ".join(
@@ -142,7 +148,8 @@ def add_simulate_command(subparsers):
     parser.add_argument("--np", type=int, default=1, help="MPI ranks (default 1)")
     parser.add_argument("--amplitude", type=float, help="first pulse amplitude to try (Pa)")
     parser.add_argument("--duration", type=float, default=100e-6, help="pulse duration (s)")
-    parser.add_argument("--material", default="ZrB2-SiC", help="name in ZrB2-SiC.peri")
+    parser.add_argument("--material", help="name in ZrB2-SiC.peri (default ZrB2-SiC, the Eq 4.1 "
+                                           "law; with --incident ZrB2-SiC-static, G_c 43.80)")
     from .simulate import EFFECTS
     parser.add_argument("--effect", action="append", default=[], metavar="NAME=VALUE",
                         help="plant a model extension (repeatable): " + "; ".join(
@@ -155,12 +162,23 @@ def run_simulate(args) -> int:
     from .simulate import parse_effects, simulate
 
     effects = parse_effects(args.effect)
+    if args.incident is not None:
+        from .simulate import simulate_measured
+
+        comparison = simulate_measured(args.incident, args.out, resolution=args.resolution,
+                                       nranks=args.np, material=args.material or
+                                       "ZrB2-SiC-static", rate=args.rate, effects=effects)
+        print(json.dumps({k: comparison[k] for k in ("measured", "simulated", "residuals")},
+                         indent=2))
+        return 0
+    if args.rate is None:
+        raise PeriShpbError("simulate needs --rate (or --incident TESTDIR)")
 
     print(f"simulate: {args.rate:g} 1/s at resolution {args.resolution}, {args.np} rank(s), "
           f"output in {args.out}", flush=True)
     result = simulate(args.rate, args.out, resolution=args.resolution, nranks=args.np,
-                      amplitude=args.amplitude, duration=args.duration, material=args.material,
-                      effects=effects)
+                      amplitude=args.amplitude, duration=args.duration,
+                      material=args.material or "ZrB2-SiC", effects=effects)
     print(f"done: {result.particles} particles, {result.bonds} bonds; strain rate "
           f"{result.summary['strain_rate_per_s']:.3f} 1/s, peak splitting stress "
           f"{result.summary['peak_stress_MPa']:.1f} MPa")

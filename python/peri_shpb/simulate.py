@@ -215,3 +215,105 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
         raise PeriShpbError(f"no amplitude within {max_runs} runs gave {rate:g} 1/s within "
                             f"{tolerance:.0%}; the closest is in {out}")
     return best
+
+
+# --------------------------------------------------------------------------- a measured test
+
+
+def check_matches_decks(setup: TestSetup, where: str):
+    """The decks model the paper's set-up; a test on other bars or specimens needs its own."""
+    expected = dict(BAR, **SPECIMEN)
+    for key, value in expected.items():
+        got = getattr(setup, key)
+        if abs(got / value - 1) > 0.01:
+            raise PeriShpbError(f"{where}: {key} is {got:g}, but the decks model {value:g} "
+                                "(potentials/SHPB-bars.txt steel-19mm, a 10 x 5 mm disc); "
+                                "edit examples/brazil/brazil.include for another set-up")
+
+
+SMOOTHING_S = 1e-6
+
+
+def measured_incident_pulse(test: ShpbTest, lead_s: float = 2e-6):
+    """The incident wave of a measured test as a fix shpb/bar pulse table: (time from
+    lead_s before its foot, compressive stress). It is the wave at the incident gauge; the
+    bar carries it unchanged (without dispersion) to the specimen."""
+    from .waves import bar_wave_speed, early_baseline, separate_incident_reflected
+
+    setup = test.setup
+    c0 = bar_wave_speed(setup.bar_youngs_modulus_Pa, setup.bar_density_kg_m3)
+    strain = test.incident_bar_strain - early_baseline(test.time_s, test.incident_bar_strain)
+    separation = separate_incident_reflected(test.time_s, strain,
+                                             setup.incident_gauge_distance_m, c0)
+    start = separation.foot.foot_time_s - lead_s
+    keep = (test.time_s >= start) & (test.time_s < separation.split_time_s)
+    time = test.time_s[keep] - start
+    # The gauge's electrical noise is not part of the mechanical wave: driven into the bar it
+    # would shake a weak disc (1% of the incident wave is a quarter of the load at which
+    # the baseline disc splits). A moving average over SMOOTHING_S removes it and leaves a
+    # pulse of tens of microseconds as it was.
+    stress = -setup.bar_youngs_modulus_Pa * separation.incident[keep]
+    width = max(1, int(round(SMOOTHING_S / np.median(np.diff(time)))))
+    if width > 1:
+        padded = np.pad(stress, (width // 2, width - 1 - width // 2), mode="edge")
+        stress = np.convolve(padded, np.ones(width) / width, mode="valid")
+    return time, stress, separation.pulse_duration_s
+
+
+def waveform_residuals(measured, simulated) -> dict:
+    """RMS differences of the interface waves (reflected, transmitted) and of the splitting
+    stress, measured against simulated, on the measured grid from the incident arrival;
+    relative to the measured incident peak and the measured peak stress."""
+    def rel_time(red):
+        return red.time_s - red.incident_arrival_s
+
+    t = rel_time(measured)
+    span = (t >= 0) & (t <= min(rel_time(simulated)[-1], t[-1]))
+    scale = np.max(np.abs(measured.incident_strain))
+    out = {}
+    for name in ("incident", "reflected", "transmitted"):
+        sim = np.interp(t[span], rel_time(simulated), getattr(simulated, f"{name}_strain"))
+        diff = sim - getattr(measured, f"{name}_strain")[span]
+        out[f"{name}_rms_rel"] = float(np.sqrt(np.mean(diff ** 2)) / scale)
+    sim = np.interp(t[span], rel_time(simulated), simulated.stress_MPa)
+    out["stress_rms_rel"] = float(np.sqrt(np.mean((sim - measured.stress_MPa[span]) ** 2))
+                                  / measured.peak_stress_MPa)
+    return out
+
+
+def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nranks: int = 1,
+                      material: str = "ZrB2-SiC-static", rate: float | None = None,
+                      effects: dict | None = None, quiet: bool = False) -> dict:
+    """One run of a measured test, driven by its own incident wave: OUT gets the simulated
+    test in the measured-data format and comparison.json (features of both, waveform
+    residuals)."""
+    if resolution not in RESOLUTIONS:
+        raise PeriShpbError(f"unknown resolution '{resolution}': use {', '.join(RESOLUTIONS)}")
+    measured_test = load_test(test_dir)
+    check_matches_decks(measured_test.setup, str(Path(test_dir) / "test.json"))
+    measured = reduce_test(measured_test, ReductionOptions())
+    rate = rate or measured_test.setup.strain_rate_per_s or measured.strain_rate_per_s
+    time, stress, duration = measured_incident_pulse(measured_test)
+    out = Path(out)
+    workdir = out / "run"
+    workdir.mkdir(parents=True, exist_ok=True)
+    pulse_file = workdir / "pulse.txt"
+    np.savetxt(pulse_file, np.column_stack([time, stress]), fmt="%.9e",
+               header=f"incident wave of {test_dir}: time (s), compressive stress (Pa)")
+    dx = RESOLUTIONS[resolution]
+    variables = dict(dx=dx, rate=rate, pulse_file=pulse_file, pulse_table=1, tmax=time[-1],
+                     tpost=0, material=material, include=INCLUDE,
+                     **effect_variables(effects or {}, dx))
+    log, wall = run_deck(DECK, workdir, variables, nranks=nranks, label="measured pulse:",
+                         total_time=time[-1], quiet=quiet)
+    simulated_test = assemble_test(workdir, rate)
+    write_test(out, simulated_test)
+    simulated = reduce_test(load_test(out), ReductionOptions())
+    write_reduction(simulated, out)
+    comparison = {"measured": summary_dict(measured), "simulated": summary_dict(simulated),
+                  "residuals": waveform_residuals(measured, simulated),
+                  "strain_rate_of_gc_law_per_s": rate, "material": material,
+                  "effects": effects or {}, "resolution": resolution, "wall_s": wall,
+                  "pulse_duration_s": duration}
+    (out / "comparison.json").write_text(json.dumps(comparison, indent=2) + "\n")
+    return comparison
