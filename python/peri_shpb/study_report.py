@@ -48,6 +48,13 @@ def _pyplot():
     return plt
 
 
+def _save(fig, path):
+    import matplotlib.pyplot as plt
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
 def fig_peaks(path, tests, baseline, fitted, loo, title):
     plt = _pyplot()
     rates = [t.rate for t in tests]
@@ -69,9 +76,7 @@ def fig_peaks(path, tests, baseline, fitted, loo, title):
     ax.set_title(title)
     ax.set_ylim(bottom=0)
     ax.legend(fontsize="small", loc="upper left")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def fig_gdc(path, tests, inverted_gc, gc_band, law, dx, paper_horizon):
@@ -97,9 +102,7 @@ def fig_gdc(path, tests, inverted_gc, gc_band, law, dx, paper_horizon):
     ax.set_title(f"G_dc against strain rate (horizon {3 * dx * 1e3:.2f} mm)")
     ax.set_ylim(bottom=0)
     ax.legend(fontsize="small", loc="upper left")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def reduction_of(run_dir: Path):
@@ -119,9 +122,7 @@ def fig_stress_time(path, tests, reductions):
     ax.set_ylabel("splitting tensile stress (MPa)")
     ax.set_title("Splitting stress against time, fitted law (cf. the paper's Fig 9)")
     ax.legend(fontsize="small", ncol=2)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def fig_waves(path, test, red):
@@ -140,9 +141,7 @@ def fig_waves(path, test, red):
     ax.set_ylabel(r"bar strain ($\mu\varepsilon$, tension +)")
     ax.set_title(f"Bar waves at the specimen faces, {test.label} 1/s (cf. the paper's Fig 6)")
     ax.legend(fontsize="small")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def fig_strain(path, test, red):
@@ -162,9 +161,7 @@ def fig_strain(path, test, red):
     ax.set_ylabel(r"specimen strain ($\mu\varepsilon$)")
     ax.set_title(f"Specimen strain and its rate at {test.label} 1/s (cf. the paper's Fig 5)")
     ax.legend(fontsize="small")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def face_view(ax, cols, dx, title):
