@@ -14,7 +14,7 @@ lab test. The stages:
    other tests), each run with the test's own pulse;
 5. figures, fracture measures, DIR/report.md and DIR/study.json (study_report.py).
 
-Every run lives in DIR/runs/<rate>/<stage>-<amplitude>-<G_c>/ and is reused when its
+Every run lives in DIR/runs/<resolution>/<rate>/<stage>-<amplitude>-<G_c>/ and is reused when its
 result.json exists, so an interrupted study resumes where it stopped. Runs of different
 tests go in parallel (one LAMMPS per `ranks` cores).
 """
@@ -178,7 +178,8 @@ class RunCache:
         self.dx = RESOLUTIONS[resolution]
 
     def directory(self, rate: float, stage: str, amplitude: float, gc: float) -> Path:
-        return self.root / "runs" / f"{rate:g}" / f"{stage}-{fmt(amplitude / 1e6)}MPa-{fmt(gc)}"
+        return (self.root / "runs" / self.resolution / f"{rate:g}"
+                / f"{stage}-{fmt(amplitude / 1e6)}MPa-{fmt(gc)}")
 
     def run(self, test: StudyTest, stage: str, amplitude: float, gc: float,
             dumps: bool = False) -> Run:

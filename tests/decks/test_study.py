@@ -114,11 +114,11 @@ def test_fracture_measures_see_a_split_along_the_loading_direction(study_dir):
 
 def test_a_second_call_resumes_from_the_finished_runs(study_dir):
     out, _ = study_dir
-    runs_before = sorted(p.name for p in out.glob("runs/*/*"))
+    runs_before = sorted(p.name for p in out.glob("runs/*/*/*"))
     proc = subprocess.run(STUDY + ["--out", str(out)], env=ENV, capture_output=True, text=True,
                           timeout=600)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    assert sorted(p.name for p in out.glob("runs/*/*")) == runs_before
+    assert sorted(p.name for p in out.glob("runs/*/*/*")) == runs_before
     last = [l for l in proc.stdout.splitlines() if "runs," in l][-1]
     done, reused = [int(w) for w in
                     re.search(r"(\d+) runs, (\d+) reused", last).groups()]
