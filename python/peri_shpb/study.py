@@ -328,7 +328,8 @@ def inversion_stage(cache: RunCache, test: StudyTest) -> list[Run]:
                     jac = bounded(jac + np.outer(df - jac @ dx, dx) / (dx @ dx))
             f_best = fs[best]
         # trust region: a step that did not give a new best run halves the next one
-        radius = 0.5 if best == len(xs) - 1 else max(0.5 * radius, 0.005)
+        # (never below 0.03: steps smaller than that drown in the run-to-run scatter)
+        radius = 0.5 if best == len(xs) - 1 else max(0.5 * radius, 0.03)
         step = -np.linalg.solve(jac, f_best)
         step *= min(1.0, radius / max(np.max(np.abs(step)), 1e-12))
         x = xs[best] + step
