@@ -310,7 +310,11 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
     write_test(out, simulated_test)
     simulated = reduce_test(load_test(out), ReductionOptions())
     write_reduction(simulated, out)
+    from .features import features
+
     comparison = {"measured": summary_dict(measured), "simulated": summary_dict(simulated),
+                  "features": {"measured": features(measured),
+                               "simulated": features(simulated)},
                   "residuals": waveform_residuals(measured, simulated),
                   "strain_rate_of_gc_law_per_s": rate, "material": material,
                   "effects": effects or {}, "resolution": resolution, "wall_s": wall,

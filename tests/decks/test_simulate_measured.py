@@ -14,6 +14,7 @@ from lmprun import ENV, ROOT
 
 sys.path.insert(0, str(ROOT / "python"))
 from peri_shpb.data import load_test, write_test  # noqa: E402
+from peri_shpb.features import features  # noqa: E402
 from peri_shpb.reduce import reduce_test  # noqa: E402
 from peri_shpb.simulate import RESOLUTIONS, run_once  # noqa: E402
 
@@ -49,6 +50,10 @@ def test_a_measured_test_is_reproduced_from_its_incident_wave(measured, tmp_path
     assert s["peak_stress_MPa"] == pytest.approx(truth.peak_stress_MPa, rel=0.04)
     assert s["strain_rate_per_s"] == pytest.approx(truth.strain_rate_per_s, rel=0.05)
     assert comparison["measured"]["peak_stress_MPa"] > truth.peak_stress_MPa
+    # the disc's apparent modulus and loading rate come back as the model made them
+    sim_f, true_f = comparison["features"]["simulated"], features(truth)
+    for key in ("stress_strain_slope_GPa", "loading_rate_MPa_per_us"):
+        assert sim_f[key] == pytest.approx(true_f[key], rel=0.05), key
     residuals = comparison["residuals"]
     assert residuals["incident_rms_rel"] < 0.02          # the pulse is the measured wave
     assert residuals["reflected_rms_rel"] < 0.03
