@@ -243,7 +243,40 @@ def run_study_command(args) -> int:
     return 0
 
 
-SUBCOMMANDS = [add_reduce_command, add_synth_command, add_simulate_command, add_study_command]
+# --------------------------------------------------------------------------- compare
+
+
+def add_compare_command(subparsers):
+    from .simulate import RESOLUTIONS
+
+    parser = subparsers.add_parser(
+        "compare", help="measured data against the baseline model: features and waveforms",
+        description="Simulate every test of DATA (test directories and/or tests.csv) with the "
+                    "baseline model (G_c = 43.80 J/m^2, E = 500 GPa, stiff contact, no bar "
+                    "dispersion), driven by its measured incident wave where it has one; "
+                    "writes DIR/compare.json, DIR/compare.md and DIR/figures/.")
+    parser.add_argument("data", metavar="DATA", type=Path, help="test set directory")
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR")
+    parser.add_argument("--resolution", choices=list(RESOLUTIONS), default="quick")
+    parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
+    parser.add_argument("--jobs", type=int, help="runs at a time (default: cores / ranks)")
+    parser.set_defaults(handler=run_compare)
+
+
+def run_compare(args) -> int:
+    from .compare import compare
+
+    report = compare(args.data, args.out, resolution=args.resolution, nranks=args.np,
+                     jobs=args.jobs)
+    peak = report["summary"]["peak_stress_MPa"]
+    if peak:
+        print(f"peak stress: max {peak['max_percent']:.1f}%, RMS {peak['rms_percent']:.1f}% "
+              f"over {peak['tests']} tests; {args.out / 'compare.md'}")
+    return 0
+
+
+SUBCOMMANDS = [add_reduce_command, add_synth_command, add_simulate_command, add_study_command,
+               add_compare_command]
 
 
 class ArgumentParser(argparse.ArgumentParser):
