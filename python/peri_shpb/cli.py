@@ -49,6 +49,9 @@ def add_reduce_command(subparsers):
     parser.add_argument("--threshold", type=float, default=0.02, metavar="F",
                         help="pulse detection threshold, fraction of the incident peak "
                              "(default 0.02)")
+    parser.add_argument("--smooth", type=float, default=0.0, metavar="T",
+                        help="centred moving average of every gauge over T seconds before the "
+                             "reduction, a lab's low-pass filter (default 0: none)")
     parser.add_argument("--plot", action="store_true", help="also write DIR/reduced.png")
     parser.set_defaults(handler=run_reduce)
 
@@ -61,7 +64,8 @@ def run_reduce(args) -> int:
         options = ReductionOptions(
             threshold_fraction=args.threshold, window_lo=args.window_lo,
             window_hi=args.window_hi, window_basis=args.window_basis,
-            window_time_s=tuple(args.window_time) if args.window_time else None)
+            window_time_s=tuple(args.window_time) if args.window_time else None,
+            smoothing_s=args.smooth)
     except ValueError as err:
         raise PeriShpbError(f"invalid option: {err}") from None
     reduction = reduce_test(load_test(args.directory), options)

@@ -20,8 +20,8 @@ import numpy as np
 
 from .data import ShpbTest, TestSet, TestSummary
 from .errors import ReductionError
-from .waves import (WaveSeparation, bar_area, bar_wave_speed, early_baseline, record_baseline,
-                    separate_incident_reflected, shift_wave)
+from .waves import (WaveSeparation, bar_area, bar_wave_speed, early_baseline, moving_average,
+                    record_baseline, separate_incident_reflected, shift_wave)
 
 REDUCED_FILE = "reduced.csv"
 SUMMARY_JSON = "summary.json"
@@ -42,6 +42,8 @@ class ReductionOptions:
     window_time_s: Optional[Tuple[float, float]] = None  # explicit window (record clock)
     equilibrium_guard_fraction: float = 0.05  # P1/P2 is NaN where |P2| < this * max|P2|
     remove_baseline: bool = True              # subtract each gauge's pre-trigger median
+    smoothing_s: float = 0.0                  # centred moving average of every gauge over
+                                              # this time before anything else (0: none)
 
     def __post_init__(self):
         if not 0.0 < self.threshold_fraction < 0.5:
@@ -52,6 +54,8 @@ class ReductionOptions:
             raise ValueError("window_basis must be 'stress' or 'strain'")
         if self.window_time_s is not None and not self.window_time_s[0] < self.window_time_s[1]:
             raise ValueError("explicit strain-rate window needs start < end")
+        if not self.smoothing_s >= 0.0:
+            raise ValueError("smoothing_s must be >= 0")
 
 
 @dataclass
@@ -196,6 +200,10 @@ def reduce_test(test: ShpbTest, options: Optional[ReductionOptions] = None) -> R
     incident_gauge = np.asarray(test.incident_bar_strain, dtype=float)
     transmitted_gauge = np.asarray(test.transmitted_bar_strain, dtype=float)
     specimen_gauge = np.asarray(test.specimen_strain, dtype=float)
+    if options.smoothing_s > 0:
+        incident_gauge, transmitted_gauge, specimen_gauge = (
+            moving_average(time_s, g, options.smoothing_s)
+            for g in (incident_gauge, transmitted_gauge, specimen_gauge))
 
     def separate(signal):
         return separate_incident_reflected(time_s, signal, setup.incident_gauge_distance_m, c0,

@@ -238,7 +238,7 @@ def measured_incident_pulse(test: ShpbTest, lead_s: float = 2e-6):
     """The incident wave of a measured test as a fix shpb/bar pulse table: (time from
     lead_s before its foot, compressive stress). It is the wave at the incident gauge; the
     bar carries it unchanged (without dispersion) to the specimen."""
-    from .waves import bar_wave_speed, early_baseline, separate_incident_reflected
+    from .waves import bar_wave_speed, early_baseline, moving_average, separate_incident_reflected
 
     setup = test.setup
     c0 = bar_wave_speed(setup.bar_youngs_modulus_Pa, setup.bar_density_kg_m3)
@@ -252,11 +252,8 @@ def measured_incident_pulse(test: ShpbTest, lead_s: float = 2e-6):
     # would shake a weak disc (1% of the incident wave is a quarter of the load at which
     # the baseline disc splits). A moving average over SMOOTHING_S removes it and leaves a
     # pulse of tens of microseconds as it was.
-    stress = -setup.bar_youngs_modulus_Pa * separation.incident[keep]
-    width = max(1, int(round(SMOOTHING_S / np.median(np.diff(time)))))
-    if width > 1:
-        padded = np.pad(stress, (width // 2, width - 1 - width // 2), mode="edge")
-        stress = np.convolve(padded, np.ones(width) / width, mode="valid")
+    stress = moving_average(time, -setup.bar_youngs_modulus_Pa * separation.incident[keep],
+                            SMOOTHING_S)
     return time, stress, separation.pulse_duration_s
 
 

@@ -212,3 +212,16 @@ def shift_wave(time_s, signal, delay_s: float, new_time_s) -> np.ndarray:
     return np.interp(np.asarray(new_time_s, dtype=float) - delay_s,
                      np.asarray(time_s, dtype=float), np.asarray(signal, dtype=float),
                      left=0.0, right=np.nan)
+
+
+def moving_average(time_s, signal, width_s: float) -> np.ndarray:
+    """Centred moving average over width_s (the samples' median spacing sets the count);
+    the ends are padded with the end values. width_s <= one sample returns the signal."""
+    signal = np.asarray(signal, dtype=float)
+    if width_s <= 0 or signal.size < 2:
+        return signal
+    width = int(round(width_s / np.median(np.diff(np.asarray(time_s, dtype=float)))))
+    if width <= 1:
+        return signal
+    padded = np.pad(signal, (width // 2, width - 1 - width // 2), mode="edge")
+    return np.convolve(padded, np.ones(width) / width, mode="valid")

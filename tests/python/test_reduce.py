@@ -218,3 +218,21 @@ def test_summarise_test_set_combines_summary_rows_and_reduced_tests(make_test_di
     # tests.csv first, then the directories in name order (fast, slow).
     np.testing.assert_allclose(points.strain_rate_per_s, [13.48, 45.0, 20.0], rtol=5e-3)
     np.testing.assert_allclose(points.peak_stress_MPa, [230.85, 450.0, 300.0], rtol=1e-3)
+
+
+def test_smoothing_removes_the_noise_bias_of_the_peak(make_test_dir):
+    """White gauge noise biases the peak of the splitting stress upwards (the maximum of a
+    noisy curve); a 1 us moving average, short against the 30 us rise, removes most of it
+    and leaves a clean record unchanged to 0.1%."""
+
+    noisy, truth = make_test_dir("noisy", noise_std=2e-5, sample_interval_s=2e-8, seed=4)
+    clean, _ = make_test_dir("clean", sample_interval_s=2e-8)
+    raw = reduce_test(load_test(noisy)).peak_stress_MPa
+    smooth = reduce_test(load_test(noisy), ReductionOptions(smoothing_s=1e-6)).peak_stress_MPa
+    expected = truth.to_json_dict()["peak_stress_MPa"]
+    assert abs(smooth / expected - 1) < 0.25 * abs(raw / expected - 1)
+    assert raw > expected
+    clean_smooth = reduce_test(load_test(clean), ReductionOptions(smoothing_s=1e-6))
+    assert clean_smooth.peak_stress_MPa == pytest.approx(expected, rel=1e-3)
+    with pytest.raises(ValueError, match="smoothing_s"):
+        ReductionOptions(smoothing_s=-1.0)
