@@ -126,9 +126,17 @@ def run_synth(args) -> int:
     return 0
 
 
-# --------------------------------------------------------------------------- entry point
-
 # --------------------------------------------------------------------------- simulate
+
+
+def add_resolution_option(parser, default: str):
+    """--resolution, the same names and spacings for every command that runs LAMMPS."""
+    from .simulate import RESOLUTIONS
+
+    parser.add_argument("--resolution", choices=list(RESOLUTIONS), default=default,
+                        help="particle spacing: " + ", ".join(
+                            f"{k} {v * 1e3:g} mm" for k, v in RESOLUTIONS.items())
+                        + f" (default: {default})")
 
 
 def add_simulate_command(subparsers):
@@ -144,10 +152,7 @@ def add_simulate_command(subparsers):
                         help="drive one run by the incident wave of this measured test "
                              "(gauges.csv + test.json) instead of tuning a half-sine; DIR gets "
                              "comparison.json (features and waveform residuals)")
-    from .simulate import RESOLUTIONS
-    parser.add_argument("--resolution", choices=list(RESOLUTIONS), default="default",
-                        help="particle spacing: " + ", ".join(
-                            f"{k} {v * 1e3:g} mm" for k, v in RESOLUTIONS.items()))
+    add_resolution_option(parser, "default")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks (default 1)")
     parser.add_argument("--amplitude", type=float, help="first pulse amplitude to try (Pa)")
@@ -204,7 +209,7 @@ def _rate_list(text: str) -> list:
 
 
 def add_study_command(subparsers):
-    from .study import DEFAULT_DATA, RESOLUTIONS
+    from .study import DEFAULT_DATA
 
     parser = subparsers.add_parser(
         "study", help="the ZrB2-SiC study: baseline, G_c inversion, fit, figures, report",
@@ -214,10 +219,7 @@ def add_study_command(subparsers):
                     "measures; writes DIR/report.md and DIR/study.json. An interrupted study "
                     "resumes: finished runs in DIR/runs are reused. See doc/study.rst.")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR")
-    parser.add_argument("--resolution", choices=list(RESOLUTIONS), default="default",
-                        help="particle spacing: " + ", ".join(
-                            f"{k} {v * 1e3:g} mm" for k, v in RESOLUTIONS.items())
-                        + " (default: default)")
+    add_resolution_option(parser, "default")
     parser.add_argument("--rates", type=_rate_list, metavar="LIST",
                         help="only the tests at these strain rates, e.g. 13.48,24.47,53.61")
     parser.add_argument("--data", type=Path, default=DEFAULT_DATA, metavar="CSV",
@@ -251,8 +253,6 @@ def run_study_command(args) -> int:
 
 
 def add_compare_command(subparsers):
-    from .simulate import RESOLUTIONS
-
     parser = subparsers.add_parser(
         "compare", help="measured data against the baseline model: features and waveforms",
         description="Simulate every test of DATA (test directories and/or tests.csv) with the "
@@ -261,7 +261,7 @@ def add_compare_command(subparsers):
                     "writes DIR/compare.json, DIR/compare.md and DIR/figures/.")
     parser.add_argument("data", metavar="DATA", type=Path, help="test set directory")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR")
-    parser.add_argument("--resolution", choices=list(RESOLUTIONS), default="quick")
+    add_resolution_option(parser, "quick")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     parser.add_argument("--jobs", type=int, help="runs at a time (default: cores / ranks)")
     parser.set_defaults(handler=run_compare)
@@ -278,6 +278,8 @@ def run_compare(args) -> int:
               f"over {peak['tests']} tests; {args.out / 'compare.md'}")
     return 0
 
+
+# --------------------------------------------------------------------------- entry point
 
 SUBCOMMANDS = [add_reduce_command, add_synth_command, add_simulate_command, add_study_command,
                add_compare_command]

@@ -24,10 +24,9 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from .data import load_test, load_test_set
-from .errors import PeriShpbError
 from .features import FEATURES
 from .reduce import ReductionOptions, reduce_test
-from .simulate import RESOLUTIONS, simulate, simulate_measured
+from .simulate import simulate, simulate_measured, spacing
 
 BASELINE_MATERIAL = "ZrB2-SiC-static"
 
@@ -103,8 +102,7 @@ def plot_peaks(path: Path, rows: list):
 
 def compare(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
             jobs: int | None = None, quiet: bool = False) -> dict:
-    if resolution not in RESOLUTIONS:
-        raise PeriShpbError(f"unknown resolution '{resolution}': use {', '.join(RESOLUTIONS)}")
+    spacing(resolution)                   # a bad name fails before any run
     test_set = load_test_set(data)
     out = Path(out)
     (out / "figures").mkdir(parents=True, exist_ok=True)

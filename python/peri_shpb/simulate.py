@@ -35,6 +35,30 @@ SPECIMEN = dict(specimen_diameter_m=0.010, specimen_thickness_m=0.005)
 GAUGE_DISTANCE_M = 0.6
 
 
+def spacing(resolution: str) -> float:
+    """The particle spacing of a resolution name, or a clear error."""
+    if resolution not in RESOLUTIONS:
+        raise PeriShpbError(f"unknown resolution '{resolution}': use {', '.join(RESOLUTIONS)}")
+    return RESOLUTIONS[resolution]
+
+
+def log_counts(log: str) -> tuple[int, int]:
+    """Particles and bonds of a run, from its LAMMPS log."""
+    return (int(re.search(r"Created (\d+) atoms", log).group(1)),
+            int(re.search(r"fix peri/dg: (\d+) bonds", log).group(1)))
+
+
+def reduce_run(workdir: Path, rate: float | None, into: Path | None = None):
+    """A finished run as a lab test: its gauge records assembled into the measured-data
+    format in `into` (default the run's directory), read back and reduced like a lab test,
+    the reduction written beside it. Returns the Reduction."""
+    into = Path(into or workdir)
+    write_test(into, assemble_test(Path(workdir), rate))
+    reduction = reduce_test(load_test(into), ReductionOptions())
+    write_reduction(reduction, into)
+    return reduction
+
+
 @dataclass(frozen=True)
 class Effect:
     """A model extension that can be planted in a simulation (and that `diagnose` fits):
@@ -138,12 +162,8 @@ def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: in
                          quiet=quiet)
     shutil.copy(DECK, workdir / "in.shpb")
     shutil.copy(INCLUDE, workdir / "brazil.include")
-    test = assemble_test(workdir, rate)
-    write_test(workdir, test)
-    reduction = reduce_test(load_test(workdir), ReductionOptions())
-    write_reduction(reduction, workdir)
-    particles = int(re.search(r"Created (\d+) atoms", log).group(1))
-    bonds = int(re.search(r"fix peri/dg: (\d+) bonds", log).group(1))
+    reduction = reduce_run(workdir, rate)
+    particles, bonds = log_counts(log)
     return RunResult(amplitude, workdir, summary_dict(reduction), particles, bonds, wall)
 
 
@@ -173,11 +193,9 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
     format plus summary.json, the deck, the log and damage dumps. `effects` ({name: value},
     see EFFECTS) plant model extensions; the law of an rate_gc_* effect replaces the
     material's."""
-    if resolution not in RESOLUTIONS:
-        raise PeriShpbError(f"unknown resolution '{resolution}': use {', '.join(RESOLUTIONS)}")
+    dx = spacing(resolution)
     if rate <= 0:
         raise PeriShpbError("the target strain rate must be positive")
-    dx = RESOLUTIONS[resolution]
     # failure comes at roughly a strain of 5e-4 in the disc: allow for it and the rise
     tmax = tmax if tmax is not None else min(duration, 10e-6 + 3 * 5e-4 / rate)
     # first guess from the paper's loading (about 5 MPa of pulse per 1/s of strain rate)
@@ -284,8 +302,7 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
     """One run of a measured test, driven by its own incident wave: OUT gets the simulated
     test in the measured-data format and comparison.json (features of both, waveform
     residuals)."""
-    if resolution not in RESOLUTIONS:
-        raise PeriShpbError(f"unknown resolution '{resolution}': use {', '.join(RESOLUTIONS)}")
+    dx = spacing(resolution)
     measured_test = load_test(test_dir)
     check_matches_decks(measured_test.setup, str(Path(test_dir) / "test.json"))
     measured = reduce_test(measured_test, ReductionOptions())
@@ -297,16 +314,12 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
     pulse_file = workdir / "pulse.txt"
     np.savetxt(pulse_file, np.column_stack([time, stress]), fmt="%.9e",
                header=f"incident wave of {test_dir}: time (s), compressive stress (Pa)")
-    dx = RESOLUTIONS[resolution]
     variables = dict(dx=dx, rate=rate, pulse_file=pulse_file, pulse_table=1, tmax=time[-1],
                      tpost=0, material=material, include=INCLUDE,
                      **effect_variables(effects or {}, dx))
     log, wall = run_deck(DECK, workdir, variables, nranks=nranks, label="measured pulse:",
                          total_time=time[-1], quiet=quiet)
-    simulated_test = assemble_test(workdir, rate)
-    write_test(out, simulated_test)
-    simulated = reduce_test(load_test(out), ReductionOptions())
-    write_reduction(simulated, out)
+    simulated = reduce_run(workdir, rate, into=out)
     from .features import features
 
     comparison = {"measured": summary_dict(measured), "simulated": summary_dict(simulated),

@@ -35,11 +35,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .data import load_summary, load_test, write_test
+from .data import load_summary
 from .errors import PeriShpbError
 from .lammps import ROOT, run_deck
-from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
-from .simulate import RESOLUTIONS, assemble_test
+from .reduce import summary_dict
+from .simulate import log_counts, reduce_run, spacing
 
 DECK_DIR = ROOT / "examples" / "brazil"
 INCLUDE = DECK_DIR / "brazil.include"
@@ -175,7 +175,7 @@ class RunCache:
     def __init__(self, root: Path, resolution: str, ranks: int, progress: Progress):
         self.root, self.resolution, self.ranks, self.progress = Path(root), resolution, ranks, \
             progress
-        self.dx = RESOLUTIONS[resolution]
+        self.dx = spacing(resolution)
 
     def directory(self, rate: float, stage: str, amplitude: float, gc: float) -> Path:
         return (self.root / "runs" / self.resolution / f"{rate:g}"
@@ -199,16 +199,11 @@ class RunCache:
                          cfl=CFL, ndump=max(1, round(DUMP_INTERVAL_S / dt)) if dumps
                          else 10 ** 9, tpost=POST_FAILURE_S if dumps else 0.0)
         log, wall = run_deck(deck, workdir, variables, nranks=self.ranks, quiet=True)
-        test_data = assemble_test(workdir, test.rate)
-        write_test(workdir, test_data)
-        reduction = reduce_test(load_test(workdir), ReductionOptions())
-        write_reduction(reduction, workdir)
-        summary = summary_dict(reduction)
+        summary = summary_dict(reduce_run(workdir, test.rate))
         # the thermo lines: step time P1 P2 sigma broken
         thermo = np.array([row for row in (numbers(line) for line in re.findall(
             r"^\s+\d+(?:\s+\S+){5}\s*$", log, re.M)) if row is not None])
-        particles = int(re.search(r"Created (\d+) atoms", log).group(1))
-        bonds = int(re.search(r"fix peri/dg: (\d+) bonds", log).group(1))
+        particles, bonds = log_counts(log)
         final_step = int(thermo[-1, 0]) if len(thermo) else 0
         run = Run(rate=test.rate, amplitude_Pa=amplitude, gc=gc, stage=stage,
                   directory=str(workdir.relative_to(self.root)),
@@ -425,15 +420,12 @@ def parallel_map(function, items, jobs: int):
 
 
 def run_study(options: StudyOptions) -> dict:
-    if options.resolution not in RESOLUTIONS:
-        raise PeriShpbError(f"unknown resolution '{options.resolution}': use "
-                            f"{', '.join(RESOLUTIONS)}")
+    dx = spacing(options.resolution)
     tests = load_study_tests(Path(options.data), options.rates)
     if len(tests) < 2:
         raise PeriShpbError("the study needs at least two tests to fit G_dc = a rate + b")
     out = Path(options.out)
     out.mkdir(parents=True, exist_ok=True)
-    dx = RESOLUTIONS[options.resolution]
     jobs = options.jobs or max(1, (os.cpu_count() or 1) // options.ranks)
     progress = Progress(options.quiet)
     cache = RunCache(out, options.resolution, options.ranks, progress)
