@@ -206,6 +206,8 @@ BAD = {
     "unknown keyword": ("pulse halfsine 1e8 1e-5 colour red", "Unknown fix shpb/bar keyword"),
     "unknown bar": ("pulse halfsine 1e8 1e-5 bar brass-12mm", "bar 'brass-12mm' not found"),
     "far end on incident": ("pulse halfsine 1e8 1e-5 far_end free", "far_end applies to the"),
+    "zero dispersion diameter": ("pulse halfsine 1e8 1e-5 dispersion yes dispersion_diameter 0",
+                                 "dispersion_diameter must be > 0, got 0"),
 }
 
 

@@ -109,3 +109,16 @@ def test_launcher_through_a_symlink(tmp_path):
     os.remove(tmp_path / "case" / "gauges.csv")
     broken = run("reduce", "case")
     _check_one_line_error(broken.returncode, broken.stderr, "gauges.csv: missing file")
+
+
+
+def test_compare_and_study_reject_bad_input_before_running(tmp_path, capsys):
+    assert cli.main(["compare", str(tmp_path / "missing"), "--out", str(tmp_path / "o")]) == 2
+    assert "missing" in capsys.readouterr().err
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert cli.main(["compare", str(empty), "--out", str(tmp_path / "o")]) == 2
+    assert "no test directories and no tests.csv" in capsys.readouterr().err
+    assert cli.main(["study", "--rates", "13.48", "--out", str(tmp_path / "s")]) == 2
+    assert "at least two tests" in capsys.readouterr().err
+    assert not (tmp_path / "s").exists()
