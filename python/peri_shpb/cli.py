@@ -279,10 +279,87 @@ def run_compare(args) -> int:
     return 0
 
 
+# --------------------------------------------------------------------------- diagnose
+
+
+def add_diagnose_command(subparsers):
+    from .diagnose import CANDIDATES
+    from .simulate import EFFECTS
+
+    library = "; ".join(f"{n} ({EFFECTS[n].unit}, searched in {c.bounds[0]:g}-{c.bounds[1]:g})"
+                        for n, c in CANDIDATES.items())
+    parser = subparsers.add_parser(
+        "diagnose", help="name what the baseline model gets wrong against measured data",
+        description="Simulate every test of DATA with the baseline model, fit each extension "
+                    f"of the library ({library}) to the data, and name the cause: the "
+                    "significant extension with the largest held-out gain, or 'none'. Writes "
+                    "DIR/report.json, DIR/report.md, DIR/figures/; runs are kept in DIR/runs "
+                    "and reused. See doc/peri_shpb_diagnose.rst.")
+    parser.add_argument("data", metavar="DATA", type=Path, help="test set directory")
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR")
+    add_resolution_option(parser, "quick")
+    parser.add_argument("--effects", type=lambda s: [x.strip() for x in s.split(",") if x],
+                        metavar="LIST", help="comma-separated extensions to try (default all)")
+    parser.add_argument("--max-evaluations", type=int, default=6, metavar="N",
+                        help="simulations of the test set per extension (default 6, >= 3)")
+    parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
+    parser.add_argument("--jobs", type=int, help="runs at a time (default: cores / ranks)")
+    parser.set_defaults(handler=run_diagnose)
+
+
+def run_diagnose(args) -> int:
+    from .diagnose import diagnose
+
+    report = diagnose(args.data, args.out, resolution=args.resolution, nranks=args.np,
+                      jobs=args.jobs, effects=args.effects,
+                      max_evaluations=args.max_evaluations)
+    print(f"cause: {report['cause']}; {args.out / 'report.md'}")
+    return 0
+
+
+# --------------------------------------------------------------------------- plant
+
+
+def add_plant_command(subparsers):
+    from .simulate import EFFECTS
+
+    parser = subparsers.add_parser(
+        "plant", help="a synthetic lab test: simulated with effects planted, noisy, lab files only",
+        description="Simulate the test at --rate (or with --amplitude as given) with the "
+                    "--effect extensions planted, add white gauge noise (--noise times each "
+                    "bar gauge's largest reading and the specimen gauge's reading at the peak "
+                    "stress) and write only gauges.csv and test.json into DIR: data for "
+                    "testing diagnose blind.")
+    parser.add_argument("--rate", type=float, required=True, help="strain rate (1/s)")
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR")
+    parser.add_argument("--effect", action="append", default=[], metavar="NAME=VALUE",
+                        help="plant a model extension (repeatable): " + ", ".join(EFFECTS))
+    parser.add_argument("--noise", type=float, default=0.01, metavar="F",
+                        help="gauge noise as a fraction of each signal (default 0.01)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the noise (default 0)")
+    parser.add_argument("--amplitude", type=float, help="pulse amplitude (Pa); default: tuned "
+                                                        "to --rate")
+    parser.add_argument("--duration", type=float, default=100e-6, help="pulse duration (s)")
+    add_resolution_option(parser, "quick")
+    parser.add_argument("--np", type=int, default=1, help="MPI ranks (default 1)")
+    parser.set_defaults(handler=run_plant)
+
+
+def run_plant(args) -> int:
+    from .planting import plant
+    from .simulate import parse_effects
+
+    where = plant(args.out, args.rate, parse_effects(args.effect), noise=args.noise,
+                  seed=args.seed, resolution=args.resolution, amplitude=args.amplitude,
+                  duration=args.duration, nranks=args.np)
+    print(f"wrote {where}")
+    return 0
+
+
 # --------------------------------------------------------------------------- entry point
 
 SUBCOMMANDS = [add_reduce_command, add_synth_command, add_simulate_command, add_study_command,
-               add_compare_command]
+               add_compare_command, add_diagnose_command, add_plant_command]
 
 
 class ArgumentParser(argparse.ArgumentParser):

@@ -298,10 +298,12 @@ def waveform_residuals(measured, simulated) -> dict:
 
 def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nranks: int = 1,
                       material: str = "ZrB2-SiC-static", rate: float | None = None,
-                      effects: dict | None = None, quiet: bool = False) -> dict:
+                      effects: dict | None = None, quiet: bool = False,
+                      tpost: float = 0.0) -> dict:
     """One run of a measured test, driven by its own incident wave: OUT gets the simulated
     test in the measured-data format and comparison.json (features of both, waveform
-    residuals)."""
+    residuals). The run stops `tpost` after the disc has failed (or when the pulse is
+    over)."""
     dx = spacing(resolution)
     measured_test = load_test(test_dir)
     check_matches_decks(measured_test.setup, str(Path(test_dir) / "test.json"))
@@ -311,11 +313,14 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
     out = Path(out)
     workdir = out / "run"
     workdir.mkdir(parents=True, exist_ok=True)
-    pulse_file = workdir / "pulse.txt"
+    pulse_file = (workdir / "pulse.txt").resolve()   # LAMMPS runs in workdir
     np.savetxt(pulse_file, np.column_stack([time, stress]), fmt="%.9e",
                header=f"incident wave of {test_dir}: time (s), compressive stress (Pa)")
+    # the table is the wave at the incident gauge: with bar dispersion the specimen gets it
+    # dispersed over the gauge distance only (fix shpb/bar pulse_at)
     variables = dict(dx=dx, rate=rate, pulse_file=pulse_file, pulse_table=1, tmax=time[-1],
-                     tpost=0, material=material, include=INCLUDE,
+                     tpost=tpost, material=material, include=INCLUDE,
+                     pulse_at=measured_test.setup.incident_gauge_distance_m,
                      **effect_variables(effects or {}, dx))
     log, wall = run_deck(DECK, workdir, variables, nranks=nranks, label="measured pulse:",
                          total_time=time[-1], quiet=quiet)

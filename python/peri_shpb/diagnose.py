@@ -1,0 +1,516 @@
+"""``peri-shpb diagnose``: what the baseline model gets wrong against measured data, which
+extension of the model explains it, and how much that gains on held-out tests.
+
+1. Every test of DATA is simulated with the baseline model (as ``compare`` does): a test with
+   waveforms is driven by its own incident wave, a summary row gets a pulse tuned to its
+   strain rate.
+2. Each test becomes a vector of features (FEATURES of features.py, plus the reflected and
+   transmitted waves at the specimen faces averaged in WAVE_BINS windows of the loading);
+   their measurement noise is estimated from the data (the quiet part of each gauge record
+   before the pulse, propagated through the reduction by adding noise of that size again
+   and re-reducing; for a summary table, the scatter of its peaks about a line in the rate).
+3. Each candidate effect of simulate.EFFECTS is fitted by a one-parameter search of the
+   misfit (selection.py), each evaluation being one simulation of every test.
+4. The cause is the significant extension with the largest held-out (leave-one-out) gain,
+   or 'none' (selection.select_cause).
+
+DIR/report.json and DIR/report.md (with DIR/figures/) hold the result; DIR/runs/ every run,
+reused when the command is run again on the same DATA.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .data import load_test, load_test_set
+from .errors import PeriShpbError, ReductionError
+from .features import FEATURES, features
+from .reduce import ReductionOptions, reduce_test
+from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, fit_extension, misfit,
+                        relative_scatter_about_line, select_cause)
+from .simulate import EFFECTS, simulate, simulate_measured, spacing
+
+BASELINE_MATERIAL = "ZrB2-SiC-static"
+BASELINE_GC = 43.80
+# every record, measured or simulated, is reduced with the same low-pass filter
+SMOOTHING_S = 1e-6
+WAVE_BINS = 8
+# floors of sigma for the simulation's own scatter (relative to the measured value; the
+# waves relative to the measured incident peak): the peak of runs 0.05% apart in G_c
+# differs by 0.6%, the rate by about 2% (doc/study.rst)
+MODEL_FLOOR = {"peak_stress_MPa": 0.01, "time_to_peak_s": 0.02, "strain_rate_per_s": 0.02,
+               "loading_rate_MPa_per_us": 0.02, "stress_strain_slope_GPa": 0.03,
+               "equilibrium_ratio_at_peak": 0.02}
+WAVE_FLOOR = 0.01
+BOOTSTRAP = 24
+# relative noise of a summary table's peaks when it has too few rows to estimate it
+DEFAULT_SUMMARY_NOISE = 0.05
+WAVE_KEYS = tuple(f"{w}_{k}" for w in ("reflected", "transmitted") for k in range(WAVE_BINS))
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """How `diagnose` searches an effect's parameter: on its logarithm or itself, within
+    bounds (parameter units), from a start computed from the baseline's discrepancy."""
+    name: str
+    log: bool
+    bounds: tuple
+    step: float               # initial step in the coordinate
+    baseline: str             # what the baseline model is in this parameter
+
+    def to_u(self, value: float) -> float:
+        return math.log(value) if self.log else value
+
+    def to_value(self, u: float) -> float:
+        return math.exp(u) if self.log else u
+
+    @property
+    def u_bounds(self) -> tuple:
+        return tuple(self.to_u(b) for b in self.bounds)
+
+
+CANDIDATES = {c.name: c for c in (
+    Candidate("rate_gc_linear", True, (0.3, 300.0), 0.3, "a = 0"),
+    Candidate("rate_gc_power", False, (0.05, 4.0), 0.2, "not nested (n = 0 doubles G_c)"),
+    Candidate("specimen_modulus", True, (100.0, 2000.0), 0.1, "E = 500 GPa"),
+    Candidate("contact_compliance", True, (0.5, 500.0), 0.4, "k infinite (stiff contact)"),
+    Candidate("bar_dispersion", True, (2.0, 100.0), 0.4, "d = 0 (1D bars)"),
+)}
+assert set(CANDIDATES) == set(EFFECTS)
+
+
+# --------------------------------------------------------------------------- features
+
+
+def wave_bins(reduction, span_s: float) -> np.ndarray:
+    """Mean reflected and transmitted strain at the specimen faces in WAVE_BINS equal
+    windows of [0, span_s] after the incident arrival; NaN where the record does not
+    reach."""
+    t = reduction.time_s - reduction.incident_arrival_s
+    edges = np.linspace(0.0, span_s, WAVE_BINS + 1)
+    out = []
+    for wave in (reduction.reflected_strain, reduction.transmitted_strain):
+        for lo, hi in zip(edges[:-1], edges[1:]):
+            inside = (t >= lo) & (t < hi)
+            out.append(float(np.mean(wave[inside])) if inside.sum() >= 2 and t[-1] >= hi
+                       else math.nan)
+    return np.array(out)
+
+
+def feature_vector(reduction, span_s: float) -> np.ndarray:
+    values = features(reduction)
+    return np.concatenate([[values[k] for k in FEATURES], wave_bins(reduction, span_s)])
+
+
+def reduce_smoothed(test):
+    return reduce_test(test, ReductionOptions(smoothing_s=SMOOTHING_S))
+
+
+@dataclass
+class MeasuredTest:
+    """A test as diagnose sees it: features, their noise, the floor of sigma."""
+    name: str
+    kind: str                  # "waveforms" or "summary"
+    rate: float
+    values: np.ndarray
+    noise: np.ndarray
+    sigma: np.ndarray
+    span_s: float | None = None
+    path: Path | None = None
+    gauge_noise: dict | None = None
+    incident_peak: float | None = None
+
+
+def gauge_noise(test, quiet_until_s: float) -> dict:
+    """Standard deviation of each raw gauge before the incident pulse reaches the incident
+    gauge (every gauge is at rest then: what it reads is its noise)."""
+    quiet = test.time_s < quiet_until_s
+    if quiet.sum() < 20:
+        raise PeriShpbError(f"{test.path}: fewer than 20 samples before the incident pulse; the "
+                            "noise cannot be estimated (record the quiet time before it)")
+    return {name: float(np.std(getattr(test, name)[quiet]))
+            for name in ("incident_bar_strain", "transmitted_bar_strain", "specimen_strain")}
+
+
+def measure_waveform_test(test, seed: int) -> MeasuredTest:
+    reduction = reduce_smoothed(test)
+    span = min(2.0 * reduction.time_to_peak_s + 5e-6,
+               reduction.time_s[-1] - reduction.incident_arrival_s)
+    values = feature_vector(reduction, span)
+    noise = gauge_noise(test, reduction.separation.foot.foot_time_s)
+    rng = np.random.default_rng(seed)
+    samples = []
+    for _ in range(BOOTSTRAP):
+        copy = type(test)(setup=test.setup, time_s=test.time_s, path=test.path, **{
+            name: getattr(test, name) + rng.normal(0.0, level, test.time_s.size)
+            for name, level in noise.items()})
+        try:
+            samples.append(feature_vector(reduce_smoothed(copy), span))
+        except ReductionError:
+            continue
+    if len(samples) < BOOTSTRAP // 2:
+        raise PeriShpbError(f"{test.path}: the reduction fails on most noisy copies of the "
+                            "test; its noise is too large to diagnose")
+    spread = np.nanstd(np.array(samples), axis=0)
+    incident_peak = float(np.max(np.abs(reduction.incident_strain)))
+    floor = np.array([MODEL_FLOOR[k] * abs(v) for k, v in zip(FEATURES, values)]
+                     + [WAVE_FLOOR * incident_peak] * len(WAVE_KEYS))
+    sigma = np.sqrt(np.nan_to_num(spread) ** 2 + floor ** 2)
+    # the strain rate the G_c laws are evaluated at: the lab's, else the reduced one
+    rate = test.setup.strain_rate_per_s or reduction.strain_rate_per_s
+    return MeasuredTest(test.name, "waveforms", float(rate), values, spread, sigma, span,
+                        test.path, noise, incident_peak)
+
+
+def measure_summary(summary) -> tuple[list, float, str]:
+    rates = np.asarray(summary.strain_rate_per_s, dtype=float)
+    peaks = np.asarray(summary.peak_stress_MPa, dtype=float)
+    scatter = relative_scatter_about_line(rates, peaks)
+    how = (f"scatter of the {rates.size} peaks about a straight line in the strain rate"
+           if scatter is not None else
+           f"fewer than four rows: the documented default of {DEFAULT_SUMMARY_NOISE:.0%}")
+    scatter = scatter if scatter is not None else DEFAULT_SUMMARY_NOISE
+    rows = []
+    for k, (rate, peak) in enumerate(zip(rates, peaks)):
+        noise = np.array([scatter * peak])
+        sigma = np.sqrt(noise ** 2 + (MODEL_FLOOR["peak_stress_MPa"] * peak) ** 2)
+        rows.append(MeasuredTest(f"summary_{k + 1}", "summary", float(rate), np.array([peak]),
+                                 noise, sigma))
+    return rows, scatter, how
+
+
+# --------------------------------------------------------------------------- runs
+
+
+class Simulator:
+    """Runs (and caches in DIR/runs) the simulation of a test for a set of effects."""
+
+    def __init__(self, out: Path, resolution: str, nranks: int, jobs: int, quiet: bool):
+        self.root = out / "runs" / resolution
+        self.resolution, self.nranks, self.quiet = resolution, nranks, quiet
+        self.pool = ThreadPoolExecutor(max_workers=jobs)
+        self.lock = threading.Lock()
+        self.made = self.reused = 0
+        self.start_amplitude = {}
+        self.started = time.time()
+
+    def directory(self, test: MeasuredTest, effects: dict) -> Path:
+        tag = "baseline" if not effects else "_".join(f"{n}-{v:.6g}"
+                                                       for n, v in sorted(effects.items()))
+        return self.root / test.name / tag
+
+    def one(self, test: MeasuredTest, effects: dict) -> np.ndarray:
+        where = self.directory(test, effects)
+        done = where / "features.json"
+        if done.exists():
+            with self.lock:
+                self.reused += 1
+            return np.array(json.loads(done.read_text())["features"], dtype=float)
+        if where.exists():
+            shutil.rmtree(where)           # an unfinished run: start it again
+        if test.kind == "waveforms":
+            simulate_measured(test.path, where, resolution=self.resolution, nranks=self.nranks,
+                              material=BASELINE_MATERIAL, rate=test.rate, effects=effects,
+                              quiet=True, tpost=test.span_s)
+            values = feature_vector(reduce_smoothed(load_test(where)), test.span_s)
+        else:
+            amplitude = self.start_amplitude.get(test.name)
+            try:
+                result = simulate(test.rate, where, resolution=self.resolution,
+                                  nranks=self.nranks, material=BASELINE_MATERIAL,
+                                  effects=effects, amplitude=amplitude, tolerance=0.03,
+                                  max_runs=5, quiet=True)
+                amp, peak = result.amplitude_Pa, result.summary["peak_stress_MPa"]
+            except PeriShpbError:
+                # the closest run stands, with its rate noted in summary.json
+                info = json.loads((where / "summary.json").read_text())
+                amp, peak = info["pulse_amplitude_Pa"], info["peak_stress_MPa"]
+            if not effects:
+                self.start_amplitude[test.name] = amp
+            values = np.array([peak])
+        done.write_text(json.dumps({"effects": effects, "features": [
+            None if not math.isfinite(v) else v for v in values]}) + "\n")
+        with self.lock:
+            self.made += 1
+        return np.array([math.nan if v is None else v for v in values], dtype=float)
+
+    def evaluate(self, tests: list, effects: dict) -> np.ndarray:
+        """Features [test, feature] of every test under `effects`, the runs in parallel."""
+        futures = [self.pool.submit(self.one, t, effects) for t in tests]
+        return np.array([f.result() for f in futures], dtype=object)
+
+
+def stack(rows) -> np.ndarray:
+    """[test, feature] with NaN padding (summary rows have one feature, waveform tests
+    more)."""
+    width = max(len(r) for r in rows)
+    return np.array([np.concatenate([np.asarray(r, dtype=float),
+                                     np.full(width - len(r), np.nan)]) for r in rows])
+
+
+# --------------------------------------------------------------------------- search
+
+
+def start_value(name: str, tests: list, baseline: np.ndarray) -> float:
+    """A first guess from the baseline's discrepancy (PMB strength grows like sqrt(E G_c);
+    a soft contact in series with the disc slows the loading; dispersion: the bar's own
+    diameter)."""
+    peak_ratio = np.array([t.values[0] / b[0] for t, b in zip(tests, baseline)])
+    rates = np.array([t.rate for t in tests])
+    gc_needed = BASELINE_GC * peak_ratio ** 2
+    if name == "rate_gc_linear":
+        a = (gc_needed - BASELINE_GC) / rates
+        a = a[a > 0]
+        return float(np.exp(np.mean(np.log(a)))) if a.size else 1.0
+    if name == "rate_gc_power":
+        ok = (gc_needed > BASELINE_GC) & (np.abs(np.log(rates / 10.0)) > 0.1)
+        n = np.log(gc_needed[ok] / BASELINE_GC - 1 + 1e-12) / np.log(rates[ok] / 10.0)
+        n = n[(n > 0) & np.isfinite(n)]
+        return float(np.median(n)) if n.size else 1.0
+    waveform = [k for k, t in enumerate(tests) if t.kind == "waveforms"]
+    if name == "specimen_modulus":
+        j = FEATURES.index("stress_strain_slope_GPa")
+        ratios = [tests[k].values[j] / baseline[k][j] for k in waveform
+                  if math.isfinite(tests[k].values[j] / baseline[k][j])]
+        return 500.0 * float(np.median(ratios) if ratios else np.median(peak_ratio) ** 2)
+    if name == "contact_compliance":
+        j = FEATURES.index("loading_rate_MPa_per_us")
+        q = [tests[k].values[j] / baseline[k][j] for k in waveform
+             if math.isfinite(tests[k].values[j] / baseline[k][j])]
+        q = float(np.median(q)) if q else 1.0
+        return 7.0 / (1.0 / q - 1.0) if q < 0.95 else 200.0
+    return 19.0
+
+
+def search(candidate: Candidate, tests: list, baseline: np.ndarray, measured, sigma,
+           chi2_baseline: np.ndarray, simulator: Simulator, max_evaluations: int,
+           report) -> tuple[ExtensionFit, dict]:
+    lo, hi = candidate.u_bounds
+    u0 = float(np.clip(candidate.to_u(start_value(candidate.name, tests, baseline)),
+                       lo + candidate.step, hi - candidate.step))
+    evaluated = {}                 # u -> features [test, feature]
+    totals = {}
+    lock = threading.Lock()
+
+    def evaluate(u):
+        value = candidate.to_value(u)
+        feats = stack(simulator.evaluate(tests, {candidate.name: value}))
+        total = sum(misfit(feats[k], measured[k], sigma[k]) for k in range(len(tests)))
+        with lock:
+            evaluated[u], totals[u] = feats, total
+        report(candidate, value, total, len(evaluated))
+
+    from .selection import next_point
+
+    first = [u0 - candidate.step, u0, u0 + candidate.step]
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        list(pool.map(evaluate, first))
+    step = candidate.step
+    while len(evaluated) < max_evaluations:
+        u = next_point(totals, (lo, hi), step, tolerance=0.02)
+        if u is None:
+            break
+        evaluate(u)
+        step = max(step / 2, 0.02)
+    us = sorted(evaluated)
+    fit = fit_extension(candidate.name, us, [evaluated[u] for u in us], measured, sigma,
+                        chi2_baseline, dof=int(np.isfinite(measured).sum()) - 1)
+    return fit, evaluated
+
+
+# --------------------------------------------------------------------------- errors
+
+
+def feature_errors(tests: list, simulated: np.ndarray) -> dict:
+    """Per feature, the max and RMS of |simulated - measured| / |measured| over the tests
+    (%); the waves as RMS of the binned face-wave difference relative to the incident
+    peak."""
+    out = {}
+    for j, key in enumerate(FEATURES):
+        rel = [abs(simulated[k][j] - t.values[j]) / abs(t.values[j]) for k, t in enumerate(tests)
+               if j < len(t.values) and math.isfinite(t.values[j]) and t.values[j] != 0
+               and math.isfinite(simulated[k][j])]
+        if rel:
+            out[key] = {"max_percent": 100 * max(rel),
+                        "rms_percent": 100 * math.sqrt(np.mean(np.square(rel)))}
+    for w, wave in enumerate(("reflected_wave", "transmitted_wave")):
+        rel = []
+        for k, t in enumerate(tests):
+            if t.kind != "waveforms":
+                continue
+            sl = slice(len(FEATURES) + w * WAVE_BINS, len(FEATURES) + (w + 1) * WAVE_BINS)
+            diff = np.asarray(simulated[k][sl], dtype=float) - t.values[sl]
+            ok = np.isfinite(diff)
+            if ok.any():
+                rel.append(math.sqrt(np.mean(diff[ok] ** 2)) / t.incident_peak)
+        if rel:
+            out[wave] = {"max_percent": 100 * max(rel),
+                         "rms_percent": 100 * math.sqrt(np.mean(np.square(rel)))}
+    return out
+
+
+def gains(before: dict, after: dict) -> dict:
+    return {k: {"max": before[k]["max_percent"] - after[k]["max_percent"],
+                "rms": before[k]["rms_percent"] - after[k]["rms_percent"]}
+            for k in before if k in after}
+
+
+def inertia_share(tests: list, baseline: np.ndarray) -> float | None:
+    """Slope of the baseline's peak against the strain rate over the measured one's: the
+    part of the measured rate effect that the baseline (rate-independent G_c: inertia
+    only) reproduces."""
+    rates = np.array([t.rate for t in tests])
+    if rates.size < 2 or np.ptp(rates) < 0.1 * np.mean(rates):
+        return None
+    measured_slope = np.polyfit(rates, [t.values[0] for t in tests], 1)[0]
+    baseline_slope = np.polyfit(rates, [b[0] for b in baseline], 1)[0]
+    return float(baseline_slope / measured_slope) if measured_slope else None
+
+
+# --------------------------------------------------------------------------- command
+
+
+def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
+             jobs: int | None = None, effects: list | None = None, max_evaluations: int = 6,
+             quiet: bool = False, seed: int = 0) -> dict:
+    spacing(resolution)
+    names = list(effects or CANDIDATES)
+    unknown = [n for n in names if n not in CANDIDATES]
+    if unknown:
+        raise PeriShpbError(f"unknown effect(s) {', '.join(unknown)}: use "
+                            f"{', '.join(CANDIDATES)}")
+    if max_evaluations < 3:
+        raise PeriShpbError("--max-evaluations must be at least 3 (the first bracket)")
+    test_set = load_test_set(data)
+    out = Path(out)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    tests = [measure_waveform_test(t, seed + k) for k, t in enumerate(test_set.tests)]
+    noise_note = {"waveforms": "standard deviation of each gauge before the incident pulse, "
+                               f"propagated through the reduction by {BOOTSTRAP} noisy copies"}
+    if test_set.summary is not None:
+        rows, scatter, how = measure_summary(test_set.summary)
+        tests += rows
+        noise_note["summary"] = {"relative_noise_of_peaks": scatter, "how": how}
+    if not tests:
+        raise PeriShpbError(f"{data}: no test to diagnose")
+    jobs = jobs or max(1, (os.cpu_count() or 1) // nranks)
+    simulator = Simulator(out, resolution, nranks, jobs, quiet)
+    t0 = time.time()
+
+    def say(text):
+        if not quiet:
+            print(f"[{time.time() - t0:6.0f} s, {simulator.made} runs, {simulator.reused} "
+                  f"reused] {text}", flush=True)
+
+    say(f"diagnose: {len(tests)} tests ({sum(t.kind == 'waveforms' for t in tests)} with "
+        f"waveforms) at resolution {resolution}; {len(names)} extensions; output in {out}")
+    measured = stack([t.values for t in tests])
+    sigma = stack([t.sigma for t in tests])
+    baseline = stack(simulator.evaluate(tests, {}))
+    chi2_base = np.array([misfit(baseline[k], measured[k], sigma[k]) for k in range(len(tests))])
+    error_before = feature_errors(tests, baseline)
+    say(f"baseline: misfit {chi2_base.sum():.1f} over {int(np.isfinite(measured).sum())} "
+        f"features; peak error {error_before['peak_stress_MPa']['rms_percent']:.1f}% RMS")
+
+    def report(candidate, value, total, count):
+        say(f"  {candidate.name} = {value:.4g} {EFFECTS[candidate.name].unit}: misfit "
+            f"{total:.1f} (baseline {chi2_base.sum():.1f}), evaluation {count}")
+
+    fits, evaluations = {}, {}
+    with ThreadPoolExecutor(max_workers=len(names)) as pool:
+        futures = {n: pool.submit(search, CANDIDATES[n], tests, baseline, measured, sigma,
+                                  chi2_base, simulator, max_evaluations, report) for n in names}
+        for n, f in futures.items():
+            fits[n], evaluations[n] = f.result()
+    simulator.pool.shutdown()
+    cause, reason = select_cause(list(fits.values()))
+    result = build_report(tests, baseline, measured, sigma, chi2_base, fits, evaluations, cause,
+                          reason, resolution, noise_note, error_before)
+    result["wall_s"] = time.time() - t0
+    result["runs"] = {"made": simulator.made, "reused": simulator.reused}
+    (out / "report.json").write_text(json.dumps(result, indent=2) + "\n")
+    from .diagnose_report import write_report
+    write_report(out, result, tests, baseline, evaluations, fits)
+    say(f"cause: {cause}. {reason}")
+    return result
+
+
+def parameter_entry(candidate: Candidate, fit: ExtensionFit, evaluated: dict) -> dict:
+    value = candidate.to_value(fit.u_fit)
+    sigma_u = fit.u_sigma
+    if sigma_u is None:
+        uncertainty = None
+    elif candidate.log:
+        uncertainty = value * sigma_u
+    else:
+        uncertainty = sigma_u
+    lo, hi = candidate.u_bounds
+    us = sorted(evaluated)
+    return {"value": value, "uncertainty": uncertainty, "unit": EFFECTS[candidate.name].unit,
+            "at_bound": bool(abs(fit.u_fit - lo) < 1e-9 or abs(fit.u_fit - hi) < 1e-9),
+            "bracketed": fit.curvature is not None,
+            "evaluations": [[candidate.to_value(u), float(fit.per_test_chi2[i].sum())]
+                            for i, u in enumerate(us)],
+            "heldout_values": [candidate.to_value(u) for u in fit.heldout_u],
+            "baseline": candidate.baseline}
+
+
+def build_report(tests, baseline, measured, sigma, chi2_base, fits, evaluations, cause,
+                 reason, resolution, noise_note, error_before) -> dict:
+    extensions, parameters, after_by = {}, {}, {}
+    for name, fit in fits.items():
+        parameters[name] = parameter_entry(CANDIDATES[name], fit, evaluations[name])
+        best_u = min(evaluations[name], key=lambda u: sum(
+            misfit(evaluations[name][u][k], measured[k], sigma[k]) for k in range(len(tests))))
+        after_by[name] = feature_errors(tests, evaluations[name][best_u])
+        extensions[name] = {
+            "misfit_baseline": fit.chi2_baseline, "misfit_fitted": fit.chi2_fit,
+            "misfit_drop": fit.delta_chi2, "noise_scale": fit.scale,
+            "scaled_misfit_drop": fit.scaled_delta_chi2, "heldout_misfit": fit.heldout_chi2,
+            "heldout_gain": fit.heldout_gain, "significant": fit.significant,
+            "error_after": after_by[name],
+            "best_run_value": CANDIDATES[name].to_value(best_u)}
+    error_after = after_by[cause] if cause != "none" else error_before
+    return {
+        "cause": cause,
+        "parameters": parameters,
+        "error_before": error_before,
+        "error_after": error_after,
+        "gain": gains(error_before, error_after),
+        "evidence": {
+            "rule": ("misfit = sum of squared (simulated - measured) / sigma over every feature "
+                     "of every test; an extension is significant when its fit lowers the misfit "
+                     f"by at least {SIGNIFICANT_DELTA_CHI2} (chi-square, 1 degree of freedom, "
+                     "p = 0.001; scaled down when the fit's misfit per degree of freedom "
+                     "exceeds 1) and its leave-one-out misfit is below the baseline's; the "
+                     "cause is the significant extension with the largest held-out gain"),
+            "reason": reason, "noise": noise_note, "extensions": extensions,
+            "baseline_misfit_per_test": {t.name: float(c) for t, c in zip(tests, chi2_base)},
+            "features": list(FEATURES) + list(WAVE_KEYS),
+        },
+        "inertia_share_of_rate_effect": inertia_share(tests, baseline),
+        "resolution": resolution,
+        "baseline_model": {"material": BASELINE_MATERIAL, "gc_J_m2": BASELINE_GC,
+                           "specimen_modulus_GPa": 500.0, "contact": "stiff",
+                           "bar_dispersion": False},
+        "tests": [{"test": t.name, "kind": t.kind, "strain_rate_per_s": t.rate,
+                   "measured": dict(zip(list(FEATURES) + list(WAVE_KEYS), map(_num, t.values))),
+                   "sigma": dict(zip(list(FEATURES) + list(WAVE_KEYS), map(_num, t.sigma))),
+                   "baseline": dict(zip(list(FEATURES) + list(WAVE_KEYS), map(_num, b))),
+                   "gauge_noise": t.gauge_noise} for t, b in zip(tests, baseline)],
+    }
+
+
+def _num(v):
+    v = float(v)
+    return v if math.isfinite(v) else None

@@ -1,0 +1,208 @@
+"""The statistics of ``diagnose``, free of LAMMPS: misfit of features against measured ones,
+the one-parameter search, leave-one-out prediction and the selection rule.
+
+Every test k has a vector of measured features y_k with standard deviations s_k (the
+measurement noise, estimated from the data) and, for each parameter value u of an
+extension, simulated features f_k(u). The misfit is
+
+    chi2_k(u) = sum_j ((f_kj(u) - y_kj) / sigma_kj)^2,  sigma_kj^2 = s_kj^2 + (m_j y_kj)^2
+
+with m_j a floor for the simulation's own discretisation scatter (MODEL_FLOOR). An
+extension is fitted by minimising sum_k chi2_k(u) over its coordinate u (the logarithm of a
+positive scale parameter, or the parameter itself), by parabolic steps through the three
+best evaluations. Its held-out misfit comes from leave-one-out fits: each test predicted at
+the u fitted to the others, with its features interpolated between evaluations.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+# chi-square of one degree of freedom at p = 0.001: the misfit drop an extension of one
+# parameter must give to be counted as real against the noise
+SIGNIFICANT_DELTA_CHI2 = 10.83
+
+
+def misfit(simulated: np.ndarray, measured: np.ndarray, sigma: np.ndarray) -> float:
+    """chi^2 of simulated features against measured ones; a feature the simulation lost
+    (NaN where the measurement has a value) counts as 25 (five standard deviations)."""
+    simulated, measured, sigma = (np.asarray(a, dtype=float) for a in (simulated, measured,
+                                                                         sigma))
+    known = np.isfinite(measured) & np.isfinite(sigma) & (sigma > 0)
+    terms = ((simulated - measured) / np.where(known, sigma, 1.0)) ** 2
+    terms = np.where(np.isfinite(terms), terms, 25.0)
+    return float(np.sum(terms[known]))
+
+
+def combined_sigma(noise: np.ndarray, measured: np.ndarray, floor: np.ndarray) -> np.ndarray:
+    noise, measured, floor = (np.asarray(a, dtype=float) for a in (noise, measured, floor))
+    return np.sqrt(np.nan_to_num(noise) ** 2 + (floor * np.abs(measured)) ** 2)
+
+
+def parabola_vertex(u: np.ndarray, c: np.ndarray):
+    """Vertex (u*, c*, curvature a of c = a u^2 + b u + c0) of the parabola through three
+    points; None when they are collinear or the parabola opens downwards."""
+    u, c = np.asarray(u, dtype=float), np.asarray(c, dtype=float)
+    if len(set(np.round(u, 12))) < 3:
+        return None
+    a, b, c0 = np.polyfit(u, c, 2)
+    if not a > 0:
+        return None
+    vertex = -b / (2 * a)
+    return float(vertex), float(c0 - b * b / (4 * a)), float(a)
+
+
+def next_point(evaluated: dict, bounds: tuple, step: float, tolerance: float):
+    """The next coordinate to evaluate in a one-dimensional minimisation of the total misfit
+    `evaluated` ({u: chi2}), or None when converged. A parabola through the three best
+    points gives the step; it is held within two steps of the best point and within
+    bounds; without a usable parabola the search walks downhill by two steps."""
+    lo, hi = bounds
+    us = np.array(sorted(evaluated))
+    cs = np.array([evaluated[u] for u in us])
+    best = int(np.argmin(cs))
+    u_best = us[best]
+    if best == 0 and u_best <= lo + 1e-12 or best == len(us) - 1 and u_best >= hi - 1e-12:
+        return None                                  # the best point is on a bound
+    if best == 0 or best == len(us) - 1:
+        # not bracketed: go further the way the misfit falls
+        direction = -1.0 if best == 0 else 1.0
+        candidate = u_best + direction * 2 * step
+    else:
+        three = [best - 1, best, best + 1]
+        vertex = parabola_vertex(us[three], cs[three])
+        if vertex is None:
+            return None
+        candidate = float(np.clip(vertex[0], us[best - 1], us[best + 1]))
+    candidate = float(np.clip(candidate, lo, hi))
+    if np.min(np.abs(us - candidate)) < tolerance:
+        return None
+    return candidate
+
+
+def interpolate_features(us: np.ndarray, features: np.ndarray, u: float) -> np.ndarray:
+    """Features at u, linear between the evaluations (rows of `features` at sorted `us`),
+    constant beyond them."""
+    order = np.argsort(us)
+    us, features = np.asarray(us)[order], np.asarray(features)[order]
+    return np.array([np.interp(u, us, features[:, j]) for j in range(features.shape[1])])
+
+
+def best_coordinate(us: np.ndarray, total: np.ndarray) -> tuple[float, float | None]:
+    """Minimum of the total misfit: the vertex of the parabola through the best evaluation
+    and its neighbours, if it lies between them, else the best evaluation. Returns (u,
+    curvature of chi2 in u or None)."""
+    order = np.argsort(us)
+    us, total = np.asarray(us, dtype=float)[order], np.asarray(total, dtype=float)[order]
+    best = int(np.argmin(total))
+    if 0 < best < len(us) - 1:
+        vertex = parabola_vertex(us[best - 1:best + 2], total[best - 1:best + 2])
+        if vertex is not None and us[best - 1] <= vertex[0] <= us[best + 1]:
+            return vertex[0], vertex[2]
+    return float(us[best]), None
+
+
+@dataclass
+class ExtensionFit:
+    """The outcome of fitting one extension to every test."""
+    name: str
+    coordinate: np.ndarray           # evaluated u
+    per_test_chi2: np.ndarray        # [evaluation, test]
+    u_fit: float
+    curvature: float | None
+    chi2_baseline: float
+    chi2_fit: float
+    heldout_chi2: float
+    heldout_u: list = field(default_factory=list)
+    dof: int = 1
+
+    @property
+    def delta_chi2(self) -> float:
+        return self.chi2_baseline - self.chi2_fit
+
+    @property
+    def scale(self) -> float:
+        """Noise underestimated by the data when the best fit's chi2 per degree of freedom
+        exceeds 1: uncertainties and the significance test are scaled by it."""
+        return max(1.0, self.chi2_fit / max(self.dof, 1))
+
+    @property
+    def scaled_delta_chi2(self) -> float:
+        return self.delta_chi2 / self.scale
+
+    @property
+    def heldout_gain(self) -> float:
+        """Drop of the held-out misfit against the baseline's, as a fraction of it."""
+        return (self.chi2_baseline - self.heldout_chi2) / max(self.chi2_baseline, 1e-300)
+
+    @property
+    def significant(self) -> bool:
+        return self.scaled_delta_chi2 >= SIGNIFICANT_DELTA_CHI2 and self.heldout_gain > 0
+
+    @property
+    def u_sigma(self) -> float | None:
+        if not self.curvature:
+            return None
+        return math.sqrt(self.scale / self.curvature)
+
+
+def fit_extension(name: str, coordinate, features, measured, sigma, chi2_baseline_per_test,
+                  dof: int) -> ExtensionFit:
+    """Fit from evaluations: `features` [evaluation, test, feature] at `coordinate`
+    [evaluation]; measured and sigma [test, feature]; the baseline's misfit per test."""
+    u = np.asarray(coordinate, dtype=float)
+    feats = np.asarray(features, dtype=float)
+    ntests = feats.shape[1]
+    chi2 = np.array([[misfit(feats[e, k], measured[k], sigma[k]) for k in range(ntests)]
+                     for e in range(len(u))])
+    u_fit, curvature = best_coordinate(u, chi2.sum(axis=1))
+    chi2_fit = float(sum(misfit(interpolate_features(u, feats[:, k], u_fit), measured[k],
+                                sigma[k]) for k in range(ntests)))
+    # every evaluation is a real run: never report a fit worse than the best of them
+    chi2_fit = min(chi2_fit, float(chi2.sum(axis=1).min()))
+    heldout, heldout_u = 0.0, []
+    for k in range(ntests):
+        others = [j for j in range(ntests) if j != k]
+        if others:
+            u_k, _ = best_coordinate(u, chi2[:, others].sum(axis=1))
+        else:
+            u_k = u_fit
+        heldout_u.append(u_k)
+        heldout += misfit(interpolate_features(u, feats[:, k], u_k), measured[k], sigma[k])
+    return ExtensionFit(name, u, chi2, u_fit, curvature, float(np.sum(chi2_baseline_per_test)),
+                        chi2_fit, float(heldout), heldout_u, dof)
+
+
+def select_cause(fits: list[ExtensionFit]) -> tuple[str, str]:
+    """The cause: of the significant extensions, the one with the largest held-out gain;
+    'none' if none is significant. Returns (cause, the reason in one sentence)."""
+    significant = [f for f in fits if f.significant]
+    if not significant:
+        best = max(fits, key=lambda f: f.scaled_delta_chi2, default=None)
+        if best is None:
+            return "none", "no extension was tried"
+        return "none", (f"no extension is significant: the largest misfit drop, "
+                        f"{best.name}'s, is {best.scaled_delta_chi2:.1f} (needs "
+                        f"{SIGNIFICANT_DELTA_CHI2} and a held-out gain > 0; its held-out gain "
+                        f"is {100 * best.heldout_gain:.1f}%)")
+    best = max(significant, key=lambda f: f.heldout_gain)
+    rest = ", ".join(f"{f.name} {100 * f.heldout_gain:.1f}%" for f in significant if f is not best)
+    return best.name, (f"{best.name} explains the discrepancy with the largest held-out gain, "
+                       f"{100 * best.heldout_gain:.1f}% of the baseline misfit (misfit drop "
+                       f"{best.scaled_delta_chi2:.1f} >= {SIGNIFICANT_DELTA_CHI2})"
+                       + (f"; other significant extensions: {rest}" if rest else ""))
+
+
+def relative_scatter_about_line(x: np.ndarray, y: np.ndarray) -> float | None:
+    """RMS relative residual of y about a straight line in x (n - 2 degrees of freedom):
+    the noise of a summary table's peaks, estimated from the table itself; None for fewer
+    than four rows."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.size < 4:
+        return None
+    coeffs = np.polyfit(x, y, 1)
+    rel = (y - np.polyval(coeffs, x)) / np.abs(y)
+    return float(np.sqrt(np.sum(rel ** 2) / (x.size - 2)))
