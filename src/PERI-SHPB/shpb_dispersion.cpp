@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstddef>
 #include <functional>
 #include <initializer_list>
 #include <memory>
@@ -359,6 +360,19 @@ double PochhammerChreeDispersion::group_velocity(double frequency) const
                                                    bar_wave_speed_);
 }
 
+double PochhammerChreeDispersion::max_dispersive_shift(double distance) const
+{
+  // Energy moves with the group velocity, whose minimum (~0.39 c0 near a/Lambda ~ 0.42 for
+  // nu = 0.3, the Airy phase) is well below the slowest phase velocity.
+  const double slowest_group = bar_wave_speed_ *
+      *std::min_element(group_velocity_ratio_.begin(), group_velocity_ratio_.end());
+  const double slowest_phase =
+      bar_wave_speed_ * *std::min_element(velocity_ratio_.begin(), velocity_ratio_.end());
+  const double slowest = std::min(slowest_group, slowest_phase);
+  if (!(slowest > 0.0)) throw std::runtime_error("shpb dispersion: non-positive group velocity");
+  return distance * (1.0 / slowest - 1.0 / bar_wave_speed_);
+}
+
 std::vector<double> PochhammerChreeDispersion::propagate(const std::vector<double> &signal,
                                                          double sample_interval, double distance,
                                                          PropagationDirection direction) const
@@ -369,17 +383,9 @@ std::vector<double> PochhammerChreeDispersion::propagate(const std::vector<doubl
     throw std::invalid_argument("shpb dispersion: propagation distance must be >= 0");
   if (signal.empty() || distance == 0.0) return signal;
 
-  // Largest dispersive time shift, to pad enough that shifted content cannot wrap into the
-  // output window (Forward delays, Backward advances, both by at most this). Energy moves
-  // with the group velocity, whose minimum (~0.39 c0 near a/Lambda ~ 0.42 for nu = 0.3, the
-  // Airy phase) is well below the slowest phase velocity.
-  const double slowest_group = bar_wave_speed_ *
-      *std::min_element(group_velocity_ratio_.begin(), group_velocity_ratio_.end());
-  const double slowest_phase =
-      bar_wave_speed_ * *std::min_element(velocity_ratio_.begin(), velocity_ratio_.end());
-  const double slowest = std::min(slowest_group, slowest_phase);
-  if (!(slowest > 0.0)) throw std::runtime_error("shpb dispersion: non-positive group velocity");
-  const double max_shift = distance * (1.0 / slowest - 1.0 / bar_wave_speed_);
+  // Pad enough that shifted content cannot wrap into the output window (Forward delays,
+  // Backward advances, both by at most the largest shift).
+  const double max_shift = max_dispersive_shift(distance);
   const std::size_t pad = static_cast<std::size_t>(std::ceil(max_shift / sample_interval));
   const std::size_t length = odd_smooth_length(signal.size() + pad + signal.size() / 8 + 16);
   const std::size_t bins = length / 2 + 1;
@@ -420,6 +426,58 @@ std::vector<double> PochhammerChreeDispersion::propagate(const std::vector<doubl
   const double normalisation = 1.0 / static_cast<double>(length);
   for (std::size_t i = 0; i < result.size(); ++i) result[i] = samples.get()[i] * normalisation;
   return result;
+}
+
+std::vector<double>
+PochhammerChreeDispersion::propagate_record(const std::vector<double> &record,
+                                            double sample_interval, double distance,
+                                            PropagationDirection direction) const
+{
+  if (!std::isfinite(sample_interval) || sample_interval <= 0.0)
+    throw std::invalid_argument("shpb dispersion: sample interval must be positive");
+  if (!std::isfinite(distance) || distance < 0.0)
+    throw std::invalid_argument("shpb dispersion: propagation distance must be >= 0");
+  if (record.empty() || distance == 0.0) return record;
+
+  // hold the last value, then a raised-cosine taper to 0, each over the largest shift
+  const std::size_t span =
+      static_cast<std::size_t>(std::ceil(max_dispersive_shift(distance) / sample_interval)) + 16;
+  const double last = record.back();
+  std::vector<double> continued(record);
+  continued.reserve(record.size() + 2 * span);
+  continued.insert(continued.end(), span, last);
+  for (std::size_t i = 1; i <= span; ++i)
+    continued.push_back(last * 0.5 * (1.0 + std::cos(pi * static_cast<double>(i) / (span + 1))));
+  std::vector<double> result = propagate(continued, sample_interval, distance, direction);
+  result.resize(record.size());
+  return result;
+}
+
+double PochhammerChreeDispersion::continuation_reach(double sample_interval, double distance,
+                                                     PropagationDirection direction,
+                                                     double tolerance) const
+{
+  if (!std::isfinite(tolerance) || tolerance <= 0.0)
+    throw std::invalid_argument("shpb dispersion: tolerance must be positive");
+  if (!std::isfinite(sample_interval) || sample_interval <= 0.0)
+    throw std::invalid_argument("shpb dispersion: sample interval must be positive");
+  if (!std::isfinite(distance) || distance < 0.0)
+    throw std::invalid_argument("shpb dispersion: propagation distance must be >= 0");
+  if (distance == 0.0) return 0.0;
+  // A unit step at sample `span`, held (the record ends well after the step's influence);
+  // nothing moves by more than the largest shift, so the precursor fits ahead of it.
+  const std::size_t span =
+      static_cast<std::size_t>(std::ceil(max_dispersive_shift(distance) / sample_interval)) + 64;
+  std::vector<double> step(2 * span, 0.0);
+  std::fill(step.begin() + static_cast<std::ptrdiff_t>(span), step.end(), 1.0);
+  const std::vector<double> response = propagate_record(step, sample_interval, distance, direction);
+  std::size_t first = span;
+  for (std::size_t i = 0; i < span; ++i)
+    if (std::fabs(response[i]) > tolerance) {
+      first = i;
+      break;
+    }
+  return static_cast<double>(span - first) * sample_interval;
 }
 
 }    // namespace PeriShpb

@@ -101,11 +101,37 @@ class PochhammerChreeDispersion {
   std::vector<double> propagate(const std::vector<double> &signal, double sample_interval,
                                 double distance, PropagationDirection direction) const;
 
+  // propagate() for a finite record of a signal that goes on past its last sample (a gauge
+  // record cut off at the end of a run). propagate() zero-pads, i.e. takes the signal to drop
+  // to 0 after the record: a record that ends away from 0 then ends in a step, and the part of
+  // the dispersed step that arrives ahead of its 1D transit corrupts the end of the output
+  // (Forward: the output at the last sample is ~2/3 of the final value, the Airy integral).
+  // Here the record is continued smoothly instead: its last value is held, then brought to 0
+  // by a raised-cosine taper, each over the largest dispersive shift for the distance plus 16
+  // samples (the taper's content is then far below the frequencies that disperse), the whole
+  // is propagated and cut back to the record's length. The continuation remains a guess: the
+  // last continuation_reach() of the output still depends on it.
+  std::vector<double> propagate_record(const std::vector<double> &record, double sample_interval,
+                                       double distance, PropagationDirection direction) const;
+
+  // How far (time) before the end of a record the output of propagate_record() still
+  // depends on what follows the record: the span before its 1D arrival over which the
+  // dispersed response to a unit step exceeds `tolerance`. A true continuation that departs
+  // from the held last value by at most D changes the output before that span by about
+  // tolerance D or less (exactly so when the step's precursor has one sign, as Forward's
+  // has). Forward this is the Airy-type smoothing of a front, ~3.4 (3 z nu^2 a^2 / 4 c0^3)^(1/3)
+  // for tolerance 1e-3; Backward (the oscillation now leads) up to the largest shift.
+  double continuation_reach(double sample_interval, double distance, PropagationDirection direction,
+                            double tolerance = 1e-3) const;
+
  private:
   // a/Lambda at a normalised frequency and f a/c0 at an a/Lambda (C1 cubic Hermite with the
   // nodal group velocities as slopes); optionally the group velocity ratio there.
   double wavenumber_at_frequency(double frequency, double *group_velocity_ratio) const;
   double frequency_at_wavenumber(double a_over_lambda, double *group_velocity_ratio) const;
+  // Largest dispersive time shift of any component over the distance (slowest group or
+  // phase velocity against c0).
+  double max_dispersive_shift(double distance) const;
 
   double poisson_, radius_, bar_wave_speed_;
   std::vector<double> a_over_lambda_, velocity_ratio_, frequency_, group_velocity_ratio_;

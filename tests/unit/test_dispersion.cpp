@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 using PeriShpb::PochhammerChreeDispersion;
@@ -225,4 +226,87 @@ TEST(Dispersion, ToneBurstArrivesWithTheGroupDelay)
   const double phase_delay =
       distance * (1.0 / bar.phase_velocity(centre_frequency) - 1.0 / bar_wave_speed);
   EXPECT_LT(phase_delay, 0.8 * expected_delay);
+}
+
+// ------------------------------------------------------------------------- finite records
+
+TEST(Dispersion, RecordEndingOnAPlateauPropagatesLikeTheSignalItBegins)
+{
+  // A gauge record cut off while the wave is still large (a reflected wave at the end of a
+  // run): a smooth rise to a slowly varying plateau, cut at `cut`. The signal it is the
+  // beginning of carries on along the plateau and falls smoothly to 0 much later, so
+  // propagating it (zero padding is exact for it) is the reference.
+  const PochhammerChreeDispersion &bar = study_bar();
+  const double dt = 1.0e-7, distance = 0.6;
+  const std::size_t rise_start = 500, rise = 300, cut = 3000, fall_start = 5000, fall = 400;
+  std::vector<double> full(9000, 0.0);
+  for (std::size_t i = rise_start; i < fall_start + fall; ++i) {
+    const double up =
+        i < rise_start + rise ? std::pow(std::sin(0.5 * pi * (i - rise_start) / rise), 2) : 1.0;
+    const double down = i < fall_start ? 1.0
+                                       : std::pow(std::cos(0.5 * pi * (i - fall_start) / fall), 2);
+    full[i] = up * down * (1.0 + 0.2 * std::sin(2.0 * pi * (double(i) - 1000.0) / 1800.0));
+  }
+  const std::vector<double> record(full.begin(), full.begin() + cut);
+  ASSERT_GT(std::fabs(record.back()), 0.8);
+  std::vector<double> reference = bar.propagate(full, dt, distance, PropagationDirection::Forward);
+  reference.resize(cut);
+  const std::vector<double> continued =
+      bar.propagate_record(record, dt, distance, PropagationDirection::Forward);
+  const std::vector<double> zero_padded =
+      bar.propagate(record, dt, distance, PropagationDirection::Forward);
+  ASSERT_EQ(continued.size(), record.size());
+
+  // The span the continuation still reaches: the Airy-type smoothing of a front, a few
+  // (3 z nu^2 a^2 / 4 c0^3)^(1/3) = 3.1 us here (3.4 of them at the default tolerance 1e-3).
+  const double airy = std::cbrt(3.0 * distance * poisson * poisson * radius * radius /
+                                (4.0 * std::pow(bar_wave_speed, 3)));
+  const double reach = bar.continuation_reach(dt, distance, PropagationDirection::Forward);
+  EXPECT_GT(reach, 2.0 * airy);
+  EXPECT_LT(reach, 6.0 * airy);
+  const std::size_t trusted = cut - static_cast<std::size_t>(std::ceil(reach / dt));
+
+  double worst_continued = 0.0, worst_zero_trusted = 0.0, worst_zero = 0.0, end_continued = 0.0;
+  for (std::size_t i = 0; i < cut; ++i) {
+    const double zero_error = std::fabs(zero_padded[i] - reference[i]);
+    worst_zero = std::max(worst_zero, zero_error);
+    if (i < trusted) {
+      worst_continued = std::max(worst_continued, std::fabs(continued[i] - reference[i]));
+      worst_zero_trusted = std::max(worst_zero_trusted, zero_error);
+    } else {
+      end_continued = std::max(end_continued, std::fabs(continued[i] - reference[i]));
+    }
+  }
+  // The trusted part is the longer signal's to 1e-4 of the plateau (5e-6 seen; the plateau
+  // departs from the held value by up to 0.4 after the cut, and 1e-3 of that bounds it) ...
+  EXPECT_LT(worst_continued, 1e-4);
+  // ... where zero padding is off by a third of the plateau at the end (0.39 seen: the
+  // record's end is a step down to 0 for it), and by 1e-3 even in the trusted part.
+  EXPECT_GT(worst_zero, 0.25);
+  EXPECT_GT(worst_zero_trusted, 1e-4);
+  // Even the samples the continuation reaches are far better than zero padding's (4e-3).
+  EXPECT_LT(end_continued, 0.1 * worst_zero);
+  std::printf("continuation reach %.2f us (%.2f Airy scales); trusted part: continued %.1e, "
+              "zero padded %.1e; last %.2f us: continued %.1e, zero padded %.1e\n",
+              reach * 1e6, reach / airy, worst_continued, worst_zero_trusted, reach * 1e6,
+              end_continued, worst_zero);
+}
+
+TEST(Dispersion, RecordContinuationLeavesCompleteSignalsAlone)
+{
+  // A record that already ends at 0 continues at 0: propagate_record is then propagate (to
+  // the round-off of the different FFT lengths).
+  const PochhammerChreeDispersion &bar = study_bar();
+  const double dt = 1.0e-7;
+  std::vector<double> signal(3000, 0.0);
+  for (std::size_t i = 200; i < 500; ++i) signal[i] = std::pow(std::sin(pi * (i - 200) / 300.0), 2);
+  const std::vector<double> a =
+      bar.propagate_record(signal, dt, 0.6, PropagationDirection::Forward);
+  const std::vector<double> b = bar.propagate(signal, dt, 0.6, PropagationDirection::Forward);
+  for (std::size_t i = 0; i < signal.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-9) << i;
+  EXPECT_EQ(bar.propagate_record(signal, dt, 0.0, PropagationDirection::Forward), signal);
+  EXPECT_EQ(bar.continuation_reach(dt, 0.0, PropagationDirection::Forward), 0.0);
+  // Backward the step's oscillation leads: the continuation reaches much further back.
+  EXPECT_GT(bar.continuation_reach(dt, 0.6, PropagationDirection::Backward),
+            3.0 * bar.continuation_reach(dt, 0.6, PropagationDirection::Forward));
 }
