@@ -649,6 +649,7 @@ void FixShpbBar::write_gauges()
     toward[g] = ext.gauge(g).strain_toward_specimen;
     away[g] = ext.gauge(g).strain_away_from_specimen;
   }
+  double t_trusted = 1e300;    // with dispersion, the end of what the continuation leaves alone
   if (dispersion) {
     // The wave leaving the specimen has travelled a to the gauge. The incident wave at a
     // gauge is the pulse dispersed over L - a; it is computed from the pulse itself, since
@@ -658,7 +659,21 @@ void FixShpbBar::write_gauges()
     const auto &time = ext.gauge(0).time;
     for (int g = 0; g < ng; g++) {
       const double a = gauge_distance[g];
-      away[g] = pc.propagate(away[g], bar->time_step(), a, PeriShpb::PropagationDirection::Forward);
+      // The away wave is known up to the time the last wave leaving the specimen reaches the
+      // gauge; it is usually still large there (a reflected wave after the specimen broke).
+      // Zero padding would make that a step to 0, whose dispersed precursor corrupts the end
+      // of the record: continue it smoothly instead, and drop the end of the record that the
+      // continuation still reaches (a few Airy scales of the smoothing of a front).
+      const double t_known = bar->time() + a / bar->wave_speed();
+      size_t n = 0;
+      while (n < time.size() && time[n] <= t_known * (1.0 + 1e-12)) n++;
+      std::vector<double> known(away[g].begin(), away[g].begin() + n);
+      known =
+          pc.propagate_record(known, bar->time_step(), a, PeriShpb::PropagationDirection::Forward);
+      std::copy(known.begin(), known.end(), away[g].begin());
+      const double reach =
+          pc.continuation_reach(bar->time_step(), a, PeriShpb::PropagationDirection::Forward);
+      if (n > 0) t_trusted = MIN(t_trusted, time[n - 1] - reach + 0.5 * bar->time_step());
       if (role != INCIDENT) continue;
       std::vector<double> tp, sp;
       const double travel = bar->effective_length() - a;
@@ -700,7 +715,7 @@ void FixShpbBar::write_gauges()
   fmt::print(fp, "\n");
   const auto &time = ext.gauge(0).time;
   for (size_t k = 0; k < time.size(); k++) {
-    if (time[k] > t_valid * (1.0 + 1e-12)) break;
+    if (time[k] > t_valid * (1.0 + 1e-12) || time[k] > t_trusted) break;
     fmt::print(fp, "{:.12g}", time[k]);
     for (int g = 0; g < ng; g++)
       fmt::print(fp, ",{:.12g},{:.12g},{:.12g}", toward[g][k] + away[g][k], toward[g][k],

@@ -256,3 +256,45 @@ def test_dispersion_follows_pochhammer_chree(tmp_path):
     # and the front is smooth: no jump at the 1D arrival of the pulse start
     i_front = np.argmin(np.abs(t - (travelled / C0 + g["pulse_start"])))
     assert np.max(np.abs(np.diff(toward[i_front - 50:i_front + 50]))) < 0.01 * amp / E_BAR
+
+
+def trapezoid(t, amp, rise, plateau, fall):
+    """Compressive trapezoid pulse of fix shpb/bar as a function of pulse time."""
+    up = np.clip(t / rise, 0, 1)
+    down = np.clip((rise + plateau + fall - t) / fall, 0, 1)
+    return amp * np.minimum(up, down) * (t >= 0)
+
+
+def test_dispersed_record_ends_on_the_wave_not_on_an_artefact(tmp_path):
+    """A long pulse reflected by a free bar end is still on its plateau at the end of the run.
+    With dispersion the reflected (away) column is the independent Pochhammer-Chree
+    prediction up to its last written sample: the record is continued smoothly past its end
+    before it is dispersed (taken as zero after its end, the last samples came out at 2/3 of
+    the wave), and the last stretch, which the continuation still reaches, is not written."""
+    from pochhammer import disperse
+
+    amp, rise, plateau = 50e6, 10e-6, 60e-6
+    nsteps = int(55e-6 / DT)
+    run_ok(bar_deck(incident=f"pulse trapezoid {amp} {rise} {plateau} {rise} face -0.010 "
+                    "dispersion yes", nsteps=nsteps, thermo="f_inc[6]"), tmp_path)
+    g = read_gauges(tmp_path / "inc.csv")
+    t, away = g["time_s"], g["gauge1_away_from_specimen"]
+    dt_bar = t[1] - t[0]
+    # free end: the reflected wave is the pulse inverted, dispersed over L + a in all
+    travelled = g["length"] + 0.6
+    t_long = np.arange(len(t) + int(60e-6 / dt_bar)) * dt_bar
+    pulse = -trapezoid(t_long - g["pulse_start"], amp, rise, plateau, rise) / E_BAR
+    dispersed = disperse(pulse, dt_bar, travelled, E_BAR, RHO_BAR, 0.3, D_BAR / 2)
+    predicted = -np.interp(t - travelled / C0, t_long, dispersed, left=0.0)
+    scale = amp / E_BAR
+    assert predicted[-1] > 0.97 * scale, "the run ends before the reflected plateau arrives"
+    err = np.abs(away - predicted) / scale
+    print(f"reflected wave vs independent Pochhammer-Chree: {err.max():.2e} of the amplitude, "
+          f"{err[-1]:.2e} at the last sample")
+    assert err.max() < 0.005    # 1.0e-3 seen, 7e-5 at the last sample
+    assert err[-1] < 0.005
+    # the record stops a few Airy scales (3 a nu^2 r^2 / 4 c0^3)^(1/3) = 3.1 us before the
+    # end of the run plus a/c0, the end of what the run determines
+    t_determined = g["offset"] + nsteps * DT + 0.6 / C0
+    airy = (3 * 0.6 * 0.3**2 * (D_BAR / 2) ** 2 / (4 * C0**3)) ** (1 / 3)
+    assert 2 * airy < t_determined - t[-1] < 5 * airy
