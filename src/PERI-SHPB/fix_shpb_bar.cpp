@@ -37,8 +37,8 @@ static constexpr double DISPERSION_LEAD = 0.05;
 
 FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), role(INCIDENT), axis(0), side(1), far_end(FAR_FREE), dispersion(0),
-    dispersion_diameter(0.0), poisson_dispersion(0.3), face0(0.0), face_given(0),
-    center{0.0, 0.0}, center_given(0),
+    dispersion_diameter(0.0), poisson_dispersion(0.3), pulse_at(-1.0), face0(0.0),
+    face_given(0), center{0.0, 0.0}, center_given(0),
     stiffness(0.0), stiffness_used(0.0), lead(-1.0), geometry_done(0), ff_steps(0), ff_done(0), offset(0.0),
     force_last(0.0), contact_energy(0.0), ncontact(0.0)
 {
@@ -147,6 +147,15 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "Fix shpb/bar dispersion_diameter must be > 0, got {}",
                    dispersion_diameter);
       iarg += 2;
+    } else if (key == "pulse_at") {
+      need(2, "pulse_at");
+      pulse_at = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (pulse_at < 0.0)
+        error->all(FLERR,
+                   "Fix shpb/bar pulse_at must be >= 0, got {} (the distance from the bar end "
+                   "that touches the specimen)",
+                   pulse_at);
+      iarg += 2;
     } else if (key == "output") {
       need(2, "output");
       output_file = arg[iarg + 1];
@@ -155,7 +164,7 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR,
                  "Unknown fix shpb/bar keyword '{}' (known: side file bar length diameter "
                  "density youngs poisson pulse far_end gauge face center stiffness lead "
-                 "dispersion dispersion_diameter output)",
+                 "dispersion dispersion_diameter pulse_at output)",
                  key);
     }
   }
@@ -225,8 +234,15 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     if (far_end_given)
       error->all(FLERR, "Fix shpb/bar: the incident bar's far end is driven by the pulse; "
                         "far_end applies to the transmitted bar");
+    if (pulse_at > props.length)
+      error->all(FLERR,
+                 "Fix shpb/bar pulse_at {} m lies beyond the far end of the {} m bar (give the "
+                 "distance of the pulse's gauge from the end that touches the specimen)",
+                 pulse_at, props.length);
   } else if (!pulse_kind.empty()) {
     error->all(FLERR, "Fix shpb/bar: only the incident bar takes a pulse");
+  } else if (pulse_at >= 0.0) {
+    error->all(FLERR, "Fix shpb/bar: pulse_at applies to the incident bar, which takes the pulse");
   }
 
   scalar_flag = 1;
@@ -286,9 +302,10 @@ void FixShpbBar::build_bar()
   }
   if (role == INCIDENT) {
     if (dispersion) {
-      // the specimen sees the pulse after it travelled the bar: dispersed over L
+      // the specimen sees the pulse after it travelled from where it was given: dispersed
+      // over L, or over a with pulse_at a
       std::vector<double> t, s;
-      dispersed_pulse(bar->effective_length(), t, s);
+      dispersed_pulse(pulse_distance(), t, s);
       bar->set_far_end_driven(PeriShpb::Pulse::table(t, s));
     } else {
       bar->set_far_end_driven(*pulse);
@@ -338,7 +355,9 @@ void FixShpbBar::build_bar()
 
 /* ----------------------------------------------------------------------
    the pulse after travelling `distance` with the first Pochhammer-Chree mode, relative to
-   the 1D transit, sampled on the bar's time step; long enough for its slowest content
+   the 1D transit, sampled on the bar's time step; long enough for its slowest content.
+   A negative distance undoes a travel (Backward): the content then arrives earlier, and the
+   table starts before bar time 0 to hold it.
 ------------------------------------------------------------------------- */
 
 void FixShpbBar::dispersed_pulse(double distance, std::vector<double> &t,
@@ -347,19 +366,32 @@ void FixShpbBar::dispersed_pulse(double distance, std::vector<double> &t,
   PeriShpb::PochhammerChreeDispersion pc(props.poisson, dispersion_radius(), props.wave_speed());
   const auto &group = pc.table_group_velocity_ratio();
   const double slowest = props.wave_speed() * *std::min_element(group.begin(), group.end());
-  const double lag = distance * (1.0 / slowest - 1.0 / props.wave_speed());
+  const double z = fabs(distance);
+  const double lag = z * (1.0 / slowest - 1.0 / props.wave_speed());
   const double dt = update->dt;
   // the dispersed wave starts smoothly a little ahead of its 1D arrival: the pulse is
   // started DISPERSION_LEAD (of the bar's transit) later so that this part is kept
   const double t_lead = DISPERSION_LEAD * props.length / props.wave_speed();
-  const long n = (long) std::ceil((t_lead + pulse->end_time() + 1.2 * lag) / dt) + 2;
+  const long ahead = distance < 0.0 ? (long) std::ceil(1.2 * lag / dt) : 0;
+  const long n = ahead + (long) std::ceil((t_lead + pulse->end_time() + 1.2 * lag) / dt) + 2;
   t.resize(n);
   s.resize(n);
   for (long k = 0; k < n; k++) {
-    t[k] = k * dt;
+    t[k] = (k - ahead) * dt;
     s[k] = pulse->value(t[k] - t_lead);
   }
-  s = pc.propagate(s, dt, distance, PeriShpb::PropagationDirection::Forward);
+  s = pc.propagate(s, dt, z,
+                   distance < 0.0 ? PeriShpb::PropagationDirection::Backward
+                                  : PeriShpb::PropagationDirection::Forward);
+}
+
+/* ----------------------------------------------------------------------
+   distance from the specimen end at which the pulse is the incident wave
+------------------------------------------------------------------------- */
+
+double FixShpbBar::pulse_distance() const
+{
+  return pulse_at >= 0.0 ? pulse_at : bar->effective_length();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -652,9 +684,10 @@ void FixShpbBar::write_gauges()
   double t_trusted = 1e300;    // with dispersion, the end of what the continuation leaves alone
   if (dispersion) {
     // The wave leaving the specimen has travelled a to the gauge. The incident wave at a
-    // gauge is the pulse dispersed over L - a; it is computed from the pulse itself, since
-    // undoing the last a of the solver's (whole-bar) dispersion would need its record beyond
-    // the end of the run. Far-end reflections on a transmitted bar are left undispersed.
+    // gauge is the pulse dispersed over L - a (pulse_at p: over p - a, undone if negative);
+    // it is computed from the pulse itself, since undoing the last a of the solver's
+    // dispersion would need its record beyond the end of the run. Far-end reflections on a
+    // transmitted bar are left undispersed.
     PeriShpb::PochhammerChreeDispersion pc(props.poisson, dispersion_radius(), props.wave_speed());
     const auto &time = ext.gauge(0).time;
     for (int g = 0; g < ng; g++) {
@@ -676,9 +709,9 @@ void FixShpbBar::write_gauges()
       if (n > 0) t_trusted = MIN(t_trusted, time[n - 1] - reach + 0.5 * bar->time_step());
       if (role != INCIDENT) continue;
       std::vector<double> tp, sp;
-      const double travel = bar->effective_length() - a;
-      dispersed_pulse(travel, tp, sp);
-      const double delay = travel / bar->wave_speed();
+      dispersed_pulse(pulse_distance() - a, tp, sp);
+      // the 1D bar's delay: the pulse enters at the far end whatever pulse_at is
+      const double delay = (bar->effective_length() - a) / bar->wave_speed();
       for (size_t k = 0; k < time.size(); k++) {
         // strain of a compressive stress pulse, interpolated on the pulse table
         const double tk = time[k] - delay;
@@ -703,8 +736,12 @@ void FixShpbBar::write_gauges()
   fmt::print(fp, "# time is the bar clock = LAMMPS time + {:.17g} s; dispersion {}; bar grid "
                  "length {:.17g} m, time step {:.17g} s\n",
              offset, dispersion ? "yes" : "no", bar->effective_length(), bar->time_step());
-  fmt::print(fp, "# pulse start on the bar clock: {:.17g} s\n",
+  fmt::print(fp, "# pulse start on the bar clock: {:.17g} s",
              dispersion ? DISPERSION_LEAD * props.length / props.wave_speed() : 0.0);
+  if (role == INCIDENT && pulse_at >= 0.0)
+    fmt::print(fp, "; the pulse is the incident wave at {} m from the specimen (pulse_at)",
+               pulse_at);
+  fmt::print(fp, "\n");
   fmt::print(fp, "# gauge distances from the specimen end (m):");
   for (double d : gauge_distance) fmt::print(fp, " {}", d);
   fmt::print(fp, "\n# strains tension-positive; toward/away = waves travelling toward or away "

@@ -63,6 +63,8 @@ class FixShpbBar : public Fix {
   int dispersion;
   double dispersion_diameter;    // diameter of the dispersion relation; 0 = the bar's
   double poisson_dispersion;
+  double pulse_at;       // distance from the specimen end at which the pulse is the incident
+                         // wave (< 0: not given, the far end of the bar grid)
   double face0;          // reference face position along the axis
   int face_given;
   double center[2];      // bar axis position in the two transverse coordinates
@@ -86,6 +88,7 @@ class FixShpbBar : public Fix {
   double lammps_time() const;
   void write_gauges();
   void dispersed_pulse(double, std::vector<double> &, std::vector<double> &) const;
+  double pulse_distance() const;
   void transverse_axes(int &t1, int &t2) const;
   bool in_cross_section(const double *) const;
   double dispersion_radius() const

@@ -208,15 +208,21 @@ BAD = {
     "far end on incident": ("pulse halfsine 1e8 1e-5 far_end free", "far_end applies to the"),
     "zero dispersion diameter": ("pulse halfsine 1e8 1e-5 dispersion yes dispersion_diameter 0",
                                  "dispersion_diameter must be > 0, got 0"),
+    "negative pulse_at": ("pulse halfsine 1e8 1e-5 pulse_at -0.1", "pulse_at must be >= 0, got -0.1"),
+    "pulse_at beyond the bar": ("pulse halfsine 1e8 1e-5 pulse_at 1.5",
+                                "pulse_at 1.5 m lies beyond the far end of the 1.2 m bar"),
+    # a third entry: keywords of the transmitted bar
+    "pulse_at on transmitted": ("pulse halfsine 1e8 1e-5", "pulse_at applies to the incident bar",
+                                "pulse_at 0.6"),
 }
 
 
 @pytest.mark.parametrize("name", sorted(BAD))
 def test_bad_input_gives_clear_error(tmp_path, name):
-    args, expected = BAD[name]
+    args, expected, *transmitted = BAD[name]
     tmp_path.mkdir(exist_ok=True)
     (tmp_path / "bad_pulse.txt").write_text("0 0\n1e-6 fast\n2e-6 0\n")
-    res = run(bar_deck(incident=args, nsteps=10), tmp_path)
+    res = run(bar_deck(incident=args, transmitted=" ".join(transmitted), nsteps=10), tmp_path)
     assert res.returncode > 0 and res.error, res.stdout[-400:]
     assert expected in res.error, res.error
 
@@ -298,3 +304,52 @@ def test_dispersed_record_ends_on_the_wave_not_on_an_artefact(tmp_path):
     t_determined = g["offset"] + nsteps * DT + 0.6 / C0
     airy = (3 * 0.6 * 0.3**2 * (D_BAR / 2) ** 2 / (4 * C0**3)) ** (1 / 3)
     assert 2 * airy < t_determined - t[-1] < 5 * airy
+
+
+def test_pulse_at_gives_back_the_measured_wave_at_its_gauge(tmp_path):
+    """pulse_at a: the pulse table is the incident wave as it passes a (a measured wave, from
+    a gauge there). With dispersion, the incident (toward) column at a gauge at a is the table
+    itself, on the time the 1D bar takes from the far end, and the specimen receives the
+    pulse dispersed over a only (the face force differs from the default, dispersed over L).
+    Without dispersion pulse_at changes nothing."""
+    amp, dur = 60e6, 10e-6
+    tp = np.arange(0, dur + 1e-9, 1e-7)
+    table = amp * np.sin(np.pi * tp / dur) ** 2    # smooth, like a measured wave
+    tmp_path.mkdir(exist_ok=True)
+    lines = "".join(f"{a!r} {b!r}\n" for a, b in zip(tp, table))
+    for name in ("given", "default", "plain_given", "plain_default"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "pulse.txt").write_text("# time stress\n" + lines)
+    common = "pulse table pulse.txt gauge 0.6"
+    nsteps = int(30e-6 / DT)
+    runs = {}
+    for name, args in (("given", " dispersion yes pulse_at 0.6"), ("default", " dispersion yes")):
+        runs[name] = run_ok(bar_deck(incident=common + args, nsteps=nsteps, thermo="f_inc[2]"),
+                            tmp_path / name)
+    g = read_gauges(tmp_path / "given" / "inc.csv")
+    assert "pulse_at" in (tmp_path / "given" / "inc.csv").read_text()[:1000]
+    t, toward = g["time_s"], g["gauge1_toward_specimen"]
+    delay = (g["length"] - 0.6) / C0 + g["pulse_start"]
+    expected = -np.interp(t - delay, tp, table, left=0.0, right=0.0) / E_BAR
+    err = np.max(np.abs(toward - expected)) / (amp / E_BAR)
+    d = read_gauges(tmp_path / "default" / "inc.csv")
+    n = min(len(t), len(d["time_s"]))
+    shift = np.max(np.abs(d["gauge1_toward_specimen"][:n] - toward[:n])) / (amp / E_BAR)
+    f_given, f_default = runs["given"].thermo()["f_inc[2]"], runs["default"].thermo()["f_inc[2]"]
+    force_change = np.max(np.abs(f_given - f_default)) / np.max(f_default)
+    print(f"pulse_at 0.6: incident wave at the gauge vs the table {err:.1e} of the amplitude "
+          f"(default: dispersed over L - a, {shift:.2f}); face force changes by {force_change:.3f}")
+    assert err < 2e-3    # 4e-5 seen
+    assert shift > 0.05
+    assert np.max(f_default) > 0.1 * amp * AREA    # the pulse reached the disc (0.22 seen)
+    assert force_change > 0.02
+
+    # without dispersion the bar carries the wave unchanged: identical records and forces
+    for name, args in (("plain_given", " pulse_at 0.6"), ("plain_default", "")):
+        runs[name] = run_ok(bar_deck(incident=common + args, nsteps=200, thermo="f_inc[2]"),
+                            tmp_path / name)
+    body = [[l for l in (tmp_path / name / "inc.csv").read_text().splitlines()
+             if not l.startswith("#")] for name in ("plain_given", "plain_default")]
+    assert body[0] == body[1]
+    assert np.array_equal(runs["plain_given"].thermo()["f_inc[2]"],
+                          runs["plain_default"].thermo()["f_inc[2]"])
