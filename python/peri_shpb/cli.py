@@ -300,8 +300,8 @@ def add_diagnose_command(subparsers):
     add_resolution_option(parser, "quick")
     parser.add_argument("--effects", type=lambda s: [x.strip() for x in s.split(",") if x],
                         metavar="LIST", help="comma-separated extensions to try (default all)")
-    parser.add_argument("--max-evaluations", type=int, default=6, metavar="N",
-                        help="simulations of the test set per extension (default 6, >= 3)")
+    parser.add_argument("--max-evaluations", type=int, default=5, metavar="N",
+                        help="simulations of the test set per extension (default 5, >= 3)")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     parser.add_argument("--jobs", type=int, help="runs at a time (default: cores / ranks)")
     parser.set_defaults(handler=run_diagnose)

@@ -34,10 +34,10 @@ import numpy as np
 
 from .data import load_test, load_test_set
 from .errors import PeriShpbError, ReductionError
-from .features import FEATURES, features
+from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
-from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, fit_extension, misfit,
-                        relative_scatter_about_line, select_cause)
+from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, fit_extension, minimise,
+                        misfit, relative_scatter_about_line, select_cause)
 from .simulate import EFFECTS, simulate, simulate_measured, spacing
 
 BASELINE_MATERIAL = "ZrB2-SiC-static"
@@ -45,6 +45,9 @@ BASELINE_GC = 43.80
 # every record, measured or simulated, is reduced with the same low-pass filter
 SMOOTHING_S = 1e-6
 WAVE_BINS = 8
+# a simulation of a waveform test runs 1.3 times the measured span of the features after
+# the pulse reaches the disc (plus 5 us): a run that has not peaked by then is far off anyway
+SIMULATED_SPAN_FACTOR = 1.3
 # floors of sigma for the simulation's own scatter (relative to the measured value; the
 # waves relative to the measured incident peak): the peak of runs 0.05% apart in G_c
 # differs by 0.6%, the rate by about 2% (doc/study.rst)
@@ -67,6 +70,7 @@ class Candidate:
     bounds: tuple
     step: float               # initial step in the coordinate
     baseline: str             # what the baseline model is in this parameter
+    baseline_end: int = 0     # -1 / +1: the baseline is the limit at the lower / upper bound
 
     def to_u(self, value: float) -> float:
         return math.log(value) if self.log else value
@@ -80,11 +84,11 @@ class Candidate:
 
 
 CANDIDATES = {c.name: c for c in (
-    Candidate("rate_gc_linear", True, (0.3, 300.0), 0.3, "a = 0"),
+    Candidate("rate_gc_linear", True, (0.3, 300.0), 0.3, "a = 0", -1),
     Candidate("rate_gc_power", False, (0.05, 4.0), 0.2, "not nested (n = 0 doubles G_c)"),
     Candidate("specimen_modulus", True, (100.0, 2000.0), 0.1, "E = 500 GPa"),
-    Candidate("contact_compliance", True, (0.5, 500.0), 0.4, "k infinite (stiff contact)"),
-    Candidate("bar_dispersion", True, (2.0, 100.0), 0.4, "d = 0 (1D bars)"),
+    Candidate("contact_compliance", True, (0.5, 500.0), 0.4, "k infinite (stiff contact)", 1),
+    Candidate("bar_dispersion", True, (2.0, 100.0), 0.4, "d = 0 (1D bars)", -1),
 )}
 assert set(CANDIDATES) == set(EFFECTS)
 
@@ -107,8 +111,18 @@ def wave_bins(reduction, span_s: float) -> np.ndarray:
     return np.array(out)
 
 
+# The apparent modulus and the strain rate are fitted on the elastic part of the loading
+# branch: near the peak a crack may cross the centre gauge, and whether it has by 90% of
+# the peak turns on details no feature should hinge on (the gauge's slope jumps from
+# hundreds of GPa to one).
+ELASTIC_BRANCH = (0.1, 0.6)
+
+
 def feature_vector(reduction, span_s: float) -> np.ndarray:
-    values = features(reduction)
+    values = features(reduction, *ELASTIC_BRANCH)
+    branch = loading_branch(reduction, *ELASTIC_BRANCH)
+    values["strain_rate_per_s"] = slope(reduction.time_s[branch],
+                                        reduction.specimen_strain[branch])
     return np.concatenate([[values[k] for k in FEATURES], wave_bins(reduction, span_s)])
 
 
@@ -215,13 +229,16 @@ class Simulator:
         if done.exists():
             with self.lock:
                 self.reused += 1
+            if test.kind == "waveforms":   # features from the run itself, as defined now
+                return feature_vector(reduce_smoothed(load_test(where)), test.span_s)
             return np.array(json.loads(done.read_text())["features"], dtype=float)
         if where.exists():
             shutil.rmtree(where)           # an unfinished run: start it again
         if test.kind == "waveforms":
             simulate_measured(test.path, where, resolution=self.resolution, nranks=self.nranks,
                               material=BASELINE_MATERIAL, rate=test.rate, effects=effects,
-                              quiet=True, tpost=test.span_s)
+                              quiet=True, tpost=test.span_s,
+                              tmax=SIMULATED_SPAN_FACTOR * test.span_s + 5e-6)
             values = feature_vector(reduce_smoothed(load_test(where)), test.span_s)
         else:
             amplitude = self.start_amplitude.get(test.name)
@@ -288,18 +305,18 @@ def start_value(name: str, tests: list, baseline: np.ndarray) -> float:
         q = [tests[k].values[j] / baseline[k][j] for k in waveform
              if math.isfinite(tests[k].values[j] / baseline[k][j])]
         q = float(np.median(q)) if q else 1.0
-        return 7.0 / (1.0 / q - 1.0) if q < 0.95 else 200.0
+        base_rate = float(np.median([baseline[k][j] for k in waveform])) if waveform else 0.0
+        # a series spring: 1/loading rate grows by about 6.6 (MPa/us GPa/mm) / k (quick
+        # resolution, 100 us pulses)
+        return 6.6 * base_rate / (1.0 / q - 1.0) if q < 0.95 and base_rate > 0 else 200.0
     return 19.0
 
 
 def search(candidate: Candidate, tests: list, baseline: np.ndarray, measured, sigma,
            chi2_baseline: np.ndarray, simulator: Simulator, max_evaluations: int,
            report) -> tuple[ExtensionFit, dict]:
-    lo, hi = candidate.u_bounds
-    u0 = float(np.clip(candidate.to_u(start_value(candidate.name, tests, baseline)),
-                       lo + candidate.step, hi - candidate.step))
+    u0 = candidate.to_u(start_value(candidate.name, tests, baseline))
     evaluated = {}                 # u -> features [test, feature]
-    totals = {}
     lock = threading.Lock()
 
     def evaluate(u):
@@ -307,21 +324,30 @@ def search(candidate: Candidate, tests: list, baseline: np.ndarray, measured, si
         feats = stack(simulator.evaluate(tests, {candidate.name: value}))
         total = sum(misfit(feats[k], measured[k], sigma[k]) for k in range(len(tests)))
         with lock:
-            evaluated[u], totals[u] = feats, total
-        report(candidate, value, total, len(evaluated))
+            evaluated[u] = feats
+            count = len(evaluated)
+        report(candidate, value, total, count)
+        return total
 
-    from .selection import next_point
+    def evaluate_many(us):
+        with ThreadPoolExecutor(max_workers=len(us)) as pool:
+            return list(pool.map(evaluate, us))
 
-    first = [u0 - candidate.step, u0, u0 + candidate.step]
-    with ThreadPoolExecutor(max_workers=3) as pool:
-        list(pool.map(evaluate, first))
-    step = candidate.step
-    while len(evaluated) < max_evaluations:
-        u = next_point(totals, (lo, hi), step, tolerance=0.02)
-        if u is None:
-            break
-        evaluate(u)
-        step = max(step / 2, 0.02)
+    base_total = float(np.sum(chi2_baseline))
+
+    def give_up(totals):
+        best = min(totals, key=totals.get)
+        # a bracketed best far worse than the baseline: refining it tells nothing
+        if min(totals) < best < max(totals) and \
+                totals[best] > 2 * base_total + SIGNIFICANT_DELTA_CHI2:
+            return True
+        # every evaluation worse than the baseline, and the misfit falling towards the end
+        # of the range where the extension becomes the baseline: it does not help
+        end = {-1: min(totals), 1: max(totals)}.get(candidate.baseline_end)
+        return end is not None and best == end and totals[best] > base_total
+
+    minimise(evaluate_many, u0, candidate.step, candidate.u_bounds, max_evaluations,
+             tolerance=0.02, give_up=give_up)
     us = sorted(evaluated)
     fit = fit_extension(candidate.name, us, [evaluated[u] for u in us], measured, sigma,
                         chi2_baseline, dof=int(np.isfinite(measured).sum()) - 1)
@@ -381,7 +407,7 @@ def inertia_share(tests: list, baseline: np.ndarray) -> float | None:
 
 
 def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
-             jobs: int | None = None, effects: list | None = None, max_evaluations: int = 6,
+             jobs: int | None = None, effects: list | None = None, max_evaluations: int = 5,
              quiet: bool = False, seed: int = 0) -> dict:
     spacing(resolution)
     names = list(effects or CANDIDATES)

@@ -4,13 +4,11 @@ waves (measured, baseline, fitted)."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 
 from .features import FEATURES
-from .simulate import EFFECTS
 
 FEATURE_LABELS = {"peak_stress_MPa": "peak stress", "time_to_peak_s": "time to peak",
                   "strain_rate_per_s": "strain rate",

@@ -83,6 +83,29 @@ def next_point(evaluated: dict, bounds: tuple, step: float, tolerance: float):
     return candidate
 
 
+def minimise(evaluate_many, u0: float, step: float, bounds: tuple, max_evaluations: int,
+             tolerance: float = 0.02, give_up=None) -> dict:
+    """One-dimensional minimisation: `evaluate_many(list of u)` returns their misfits (the
+    first bracket u0 - step, u0, u0 + step is evaluated at once); then one point at a time
+    from next_point, the step halving once the minimum is bracketed and growing by half
+    while the search walks towards it. `give_up(totals)` may end the search early.
+    Returns {u: misfit}."""
+    lo, hi = bounds
+    u0 = float(np.clip(u0, lo + step, hi - step))
+    first = [u0 - step, u0, u0 + step]
+    totals = dict(zip(first, evaluate_many(first)))
+    while len(totals) < max_evaluations:
+        if give_up is not None and give_up(totals):
+            break
+        u = next_point(totals, bounds, step, tolerance)
+        if u is None:
+            break
+        totals[u] = evaluate_many([u])[0]
+        best = min(totals, key=totals.get)
+        step = max(step / 2, tolerance) if min(totals) < best < max(totals) else step * 1.5
+    return totals
+
+
 def interpolate_features(us: np.ndarray, features: np.ndarray, u: float) -> np.ndarray:
     """Features at u, linear between the evaluations (rows of `features` at sorted `us`),
     constant beyond them."""

@@ -1,0 +1,101 @@
+"""The statistics of diagnose (selection.py), on features whose dependence on the parameter
+is known in closed form."""
+
+import math
+
+import numpy as np
+import pytest
+
+from peri_shpb.selection import (SIGNIFICANT_DELTA_CHI2, best_coordinate, fit_extension,
+                                 interpolate_features, minimise, misfit, parabola_vertex,
+                                 relative_scatter_about_line, select_cause)
+
+
+def test_misfit_counts_known_features_and_penalises_lost_ones():
+    assert misfit([1.0, 2.0], [1.0, 1.0], [1.0, 0.5]) == pytest.approx(4.0)
+    # a measured NaN is not a feature; a simulated NaN where there is a measurement is 25
+    assert misfit([1.0, 5.0], [1.0, np.nan], [1.0, 1.0]) == 0.0
+    assert misfit([np.nan, 1.0], [1.0, 1.0], [1.0, 1.0]) == 25.0
+
+
+def test_parabola_vertex_and_its_refusals():
+    u = np.array([0.0, 1.0, 3.0])
+    vertex, value, curvature = parabola_vertex(u, 2 * (u - 1.2) ** 2 + 5)
+    assert (vertex, value, curvature) == pytest.approx((1.2, 5.0, 2.0))
+    assert parabola_vertex(u, -(u - 1.2) ** 2) is None       # a maximum
+    assert parabola_vertex([0.0, 0.0, 1.0], [1.0, 2.0, 3.0]) is None
+
+
+def search(f, u0, step, bounds, evaluations=8):
+    return minimise(lambda us: [f(u) for u in us], u0, step, bounds, evaluations, 1e-3)
+
+
+def test_the_search_walks_to_an_unbracketed_minimum_and_stops_on_it():
+    totals = search(lambda u: (u - 2.3) ** 2 + 1, 0.0, 0.3, (-5.0, 5.0))
+    assert min(totals, key=totals.get) == pytest.approx(2.3, abs=0.01)
+    # a minimum on the bound ends the search there
+    totals = search(lambda u: u, 0.0, 0.3, (-1.0, 1.0))
+    assert min(totals) == -1.0
+
+
+def test_fit_recovers_the_parameter_its_uncertainty_and_the_heldout_misfit():
+    truth = 0.7
+    us = np.array([0.2, 0.5, 0.8, 1.1])
+    # two tests, two features each, linear in u; sigma 0.01
+    slopes = np.array([[1.0, 0.5], [2.0, -1.0]])
+    measured = truth * slopes
+    features = np.array([[u * s for s in slopes] for u in us])
+    sigma = np.full_like(measured, 0.01)
+    base = np.array([misfit(0 * s, m, g) for s, m, g in zip(slopes, measured, sigma)])
+    fit = fit_extension("x", us, features, measured, sigma, base, dof=3)
+    assert fit.u_fit == pytest.approx(truth, abs=0.02)
+    assert fit.chi2_fit < 5
+    # chi2 = sum(slope^2) (u - truth)^2 / sigma^2: curvature 1.25e4 + 5e4
+    assert fit.u_sigma == pytest.approx(1 / math.sqrt(6.25e4), rel=0.2)
+    assert fit.heldout_u == pytest.approx([truth, truth], abs=0.03)
+    assert fit.significant and fit.heldout_gain > 0.99
+
+
+def test_an_extension_that_does_not_help_is_not_significant_and_none_is_the_cause():
+    us = np.array([0.1, 0.2, 0.3])
+    measured = np.array([[1.0, 1.0]])
+    sigma = np.array([[0.1, 0.1]])
+    # the extension moves the features away from the data; the baseline already fits
+    features = np.array([[[1.0 + u, 1.0 - u]] for u in us])
+    fit = fit_extension("useless", us, features, measured, sigma, np.array([0.5]), dof=1)
+    assert not fit.significant
+    cause, reason = select_cause([fit])
+    assert cause == "none" and "useless" in reason
+
+
+def test_the_cause_is_the_significant_extension_with_the_largest_heldout_gain():
+    us = np.array([0.0, 1.0, 2.0])
+    measured = np.array([[1.0], [1.0]])
+    sigma = np.array([[0.01], [0.01]])
+    base = np.array([100.0, 100.0])
+    good = fit_extension("good", us, np.array([[[u], [u]] for u in us]) * 0.5, measured, sigma,
+                         base, dof=1)
+    partial = fit_extension("partial", us, np.array([[[0.9]], [[0.95]], [[0.9]]]).repeat(2, 1),
+                            measured, sigma, base, dof=1)
+    assert good.heldout_gain > partial.heldout_gain > 0
+    assert select_cause([partial, good])[0] == "good"
+    assert good.scaled_delta_chi2 >= SIGNIFICANT_DELTA_CHI2
+
+
+def test_best_coordinate_and_interpolation():
+    us = np.array([3.0, 1.0, 2.0])
+    u, curvature = best_coordinate(us, (us - 1.8) ** 2)
+    assert u == pytest.approx(1.8) and curvature == pytest.approx(1.0)
+    assert best_coordinate(us, us)[0] == 1.0          # not bracketed: the best evaluation
+    values = interpolate_features(us, np.array([[30.0], [10.0], [20.0]]), 1.5)
+    assert values == pytest.approx([15.0])
+
+
+def test_summary_noise_is_the_scatter_about_a_line():
+    x = np.arange(8.0)
+    y = 100 + 10 * x
+    rng = np.random.default_rng(3)
+    noisy = y * (1 + 0.04 * rng.standard_normal(x.size))
+    assert 0.015 < relative_scatter_about_line(x, noisy) < 0.07
+    assert relative_scatter_about_line(x, y) == pytest.approx(0.0, abs=1e-12)
+    assert relative_scatter_about_line(x[:3], y[:3]) is None
