@@ -20,8 +20,22 @@ gtest_discover_tests(test_peri_fragments TEST_PREFIX "peri_fragments." PROPERTIE
 
 set(PYTHON_EXE /usr/bin/python3)
 file(GLOB DECK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_*.py)
+# the blind diagnoses take minutes each: one ctest entry per case, so that they run in
+# parallel and each has its own time limit
+set(DIAGNOSE_BLIND_CASES null rate_gc_linear rate_gc_power specimen_modulus contact_compliance
+  bar_dispersion)
 foreach(test_file ${DECK_TESTS})
   get_filename_component(test_name ${test_file} NAME_WE)
+  if(test_name STREQUAL "test_diagnose_blind")
+    foreach(case ${DIAGNOSE_BLIND_CASES})
+      add_test(NAME deck.${test_name}.${case}
+        COMMAND ${PYTHON_EXE} -m pytest -q -p no:cacheprovider ${test_file} -k "[${case}]"
+        WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks)
+      set_tests_properties(deck.${test_name}.${case} PROPERTIES LABELS deck TIMEOUT 1800
+        ENVIRONMENT "PERI_SHPB_BUILD=${CMAKE_BINARY_DIR};PERI_SHPB_ROOT=${PROJECT_SOURCE_DIR}")
+    endforeach()
+    continue()
+  endif()
   add_test(NAME deck.${test_name}
     COMMAND ${PYTHON_EXE} -m pytest -q -p no:cacheprovider ${test_file}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks)

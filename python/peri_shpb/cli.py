@@ -229,6 +229,10 @@ def add_study_command(subparsers):
     parser.add_argument("--jobs", type=int,
                         help="LAMMPS runs at a time (default: cores / ranks)")
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
+    from .simulate import RESOLUTIONS
+    parser.add_argument("--diagnose", choices=list(RESOLUTIONS), metavar="RESOLUTION",
+                        help="then diagnose the same tests at this resolution (bin/peri-shpb "
+                             "diagnose, into DIR/diagnosis) and add its result to the report")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.set_defaults(handler=run_study_command)
 
@@ -240,7 +244,8 @@ def run_study_command(args) -> int:
         raise PeriShpbError("--np and --jobs must be at least 1")
     study = run_study(StudyOptions(out=args.out, resolution=args.resolution, data=args.data,
                                    rates=args.rates, ranks=args.np, jobs=args.jobs,
-                                   quiet=args.quiet, figures=not args.no_figures))
+                                   quiet=args.quiet, figures=not args.no_figures,
+                                   diagnose=args.diagnose))
     fit = study["fit"]
     print(f"G_dc = ({fit['a_J_m2_s']:.2f} +- {fit['sigma_a']:.2f}) rate + "
           f"({fit['b_J_m2']:.1f} +- {fit['sigma_b']:.1f}) J/m^2; fitted-law peak errors max "

@@ -400,6 +400,7 @@ class StudyOptions:
     jobs: int | None = None
     quiet: bool = False
     figures: bool = True
+    diagnose: str | None = None      # resolution of a diagnosis of the data (None: none)
 
 
 @dataclass
@@ -417,6 +418,27 @@ def parallel_map(function, items, jobs: int):
         return [function(item) for item in items]
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         return list(pool.map(function, items))
+
+
+def diagnose_data(out: Path, tests: list, options: StudyOptions, jobs: int) -> dict:
+    """`diagnose` on the study's tests (their summary rows) into DIR/diagnosis: what the
+    baseline gets wrong, which extension explains it, the gain; the digest for the report."""
+    from .data import write_summary
+    from .diagnose import diagnose
+
+    data = out / "diagnosis" / "data"
+    data.mkdir(parents=True, exist_ok=True)
+    write_summary(data / "tests.csv", [t.rate for t in tests], [t.peak_MPa for t in tests])
+    result = diagnose(data, out / "diagnosis", resolution=options.diagnose, nranks=options.ranks,
+                      jobs=jobs, quiet=options.quiet)
+    return {key: result[key] for key in ("cause", "parameters", "error_before", "error_after",
+                                         "gain", "inertia_share_of_rate_effect", "resolution")} | {
+        "reason": result["evidence"]["reason"], "noise": result["evidence"]["noise"],
+        "extensions": {n: {k: e[k] for k in ("misfit_baseline", "misfit_fitted",
+                                             "scaled_misfit_drop", "heldout_gain",
+                                             "significant")}
+                       for n, e in result["evidence"]["extensions"].items()},
+        "report": "diagnosis/report.md"}
 
 
 def run_study(options: StudyOptions) -> dict:
@@ -485,6 +507,13 @@ def run_study(options: StudyOptions) -> dict:
     study = write_report(out, options, results, law, loo_laws, dx, timings,
                          line_through_data(tests), figures=options.figures, progress=progress)
     timings["report"] = time.time() - start
+    if options.diagnose:
+        start = time.time()
+        study["diagnosis"] = diagnose_data(out, tests, options, jobs)
+        timings["diagnosis"] = time.time() - start
+        from .study_report import diagnosis_section
+        with open(out / "report.md", "a") as report:
+            report.write("\n" + diagnosis_section(study["diagnosis"]))
     study["timings_s"] = timings
     (out / "study.json").write_text(json.dumps(study, indent=2) + "\n")
     progress.say(f"study done in {(time.time() - progress.start) / 60:.1f} min: "

@@ -566,3 +566,31 @@ def markdown(study, tests, timings, law, scale, summaries, gc_baseline, figure_f
            table(["stage", "wall time (s)"], [[k, f"{v:.0f}"] for k, v in timings.items()]),
            ""]
     return "\n".join(md)
+
+
+def diagnosis_section(d: dict) -> str:
+    """Section 8 of the study's report: `diagnose` on the same tests (study --diagnose)."""
+    md = [f"## 8. Diagnosis of the data ({d['resolution']} resolution)", "",
+          f"`bin/peri-shpb diagnose` on these tests (summary rows: peaks only) names the cause "
+          f"**{d['cause']}**: {d['reason']}. Full report: [{d['report']}]({d['report']}).", ""]
+    share = d.get("inertia_share_of_rate_effect")
+    if share is not None:
+        md += [f"The baseline (G_c = 43.80 J/m^2 at every rate) reproduces {100 * share:.1f}% of "
+               f"the measured rise of the peak with the strain rate: inertia alone.", ""]
+    rows = []
+    for name, p in d["parameters"].items():
+        e = d["extensions"][name]
+        unc = "" if p["uncertainty"] is None else f" ± {p['uncertainty']:.3g}"
+        rows.append([name, f"{p['value']:.4g}{unc} {p['unit']}", f"{e['misfit_fitted']:.1f}",
+                     f"{e['scaled_misfit_drop']:.1f}", f"{100 * e['heldout_gain']:.1f}%",
+                     "yes" if e["significant"] else "no"])
+    md += [table(["extension", "fitted parameter", "misfit", "drop (scaled)", "held-out gain",
+                  "significant"], rows), ""]
+    before, after = d["error_before"]["peak_stress_MPa"], d["error_after"]["peak_stress_MPa"]
+    md += [f"Peak-stress error of the baseline: max {before['max_percent']:.1f}%, RMS "
+           f"{before['rms_percent']:.1f}%; with the cause fitted: max "
+           f"{after['max_percent']:.1f}%, RMS {after['rms_percent']:.1f}% (gain "
+           f"{d['gain']['peak_stress_MPa']['rms']:.1f} points RMS). Noise of the peaks, "
+           f"estimated from the table: "
+           f"{100 * d['noise']['summary']['relative_noise_of_peaks']:.1f}%.", ""]
+    return "\n".join(md)

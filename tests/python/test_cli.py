@@ -122,3 +122,41 @@ def test_compare_and_study_reject_bad_input_before_running(tmp_path, capsys):
     assert cli.main(["study", "--rates", "13.48", "--out", str(tmp_path / "s")]) == 2
     assert "at least two tests" in capsys.readouterr().err
     assert not (tmp_path / "s").exists()
+
+
+def test_diagnose_and_plant_reject_bad_input_before_running(tmp_path, capsys):
+    from peri_shpb.data import write_summary
+
+    data = tmp_path / "data"
+    data.mkdir()
+    write_summary(data / "tests.csv", [20.0, 40.0], [300.0, 400.0])
+    out = tmp_path / "o"
+    assert cli.main(["diagnose", str(data), "--out", str(out), "--effects",
+                     "rate_gc_linear,gravity"]) == 2
+    assert "unknown effect(s) gravity" in capsys.readouterr().err
+    assert cli.main(["diagnose", str(data), "--out", str(out), "--max-evaluations", "2"]) == 2
+    assert "at least 3" in capsys.readouterr().err
+    assert cli.main(["diagnose", str(tmp_path / "missing"), "--out", str(out)]) == 2
+    assert "missing" in capsys.readouterr().err
+    assert not out.exists()
+    assert cli.main(["plant", "--rate", "30", "--noise", "0.5", "--out", str(tmp_path / "p")]) == 2
+    assert "--noise" in capsys.readouterr().err
+    assert cli.main(["plant", "--rate", "30", "--effect", "bar_dispersion=-3",
+                     "--out", str(tmp_path / "p")]) == 2
+    assert "bar_dispersion" in capsys.readouterr().err
+    assert not (tmp_path / "p").exists()
+
+
+def test_lab_noise_is_the_documented_fraction_and_drops_the_nominal_rate():
+    import numpy as np
+
+    from peri_shpb.planting import add_lab_noise
+    from peri_shpb.synthetic import SyntheticSpec, make_synthetic_test
+
+    clean, _ = make_synthetic_test(SyntheticSpec(noise_std=0.0, nominal_strain_rate_per_s=50.0))
+    noisy = add_lab_noise(clean, 0.01, seed=4)
+    quiet = clean.time_s < 15e-6                       # before the incident foot
+    level = np.std(noisy.incident_bar_strain[quiet])
+    assert level == pytest.approx(0.01 * np.max(np.abs(clean.incident_bar_strain)), rel=0.2)
+    assert noisy.setup.strain_rate_per_s is None
+    assert np.array_equal(noisy.time_s, clean.time_s)

@@ -1,0 +1,77 @@
+"""diagnose, blind: each case plants one effect, of a strength drawn from the case's seed
+within the documented range (doc/peri_shpb_diagnose.rst), in two simulated lab tests with 1%
+gauge noise, writes only the lab's files, runs `bin/peri-shpb diagnose` on them and requires
+the planted effect named with its parameter within 15%; data from the baseline model itself
+must give 'none'. Quick resolution. Each case is its own ctest entry
+(deck.test_diagnose_blind.<case>)."""
+
+import json
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+from lmprun import ENV, ROOT
+
+PEAK_AMPLITUDES = (250e6, 400e6)      # two strikes: two strain rates
+NOISE = 0.01
+TOLERANCE = 0.15
+RATE_LAWS = {"rate_gc_linear", "rate_gc_power"}
+
+# name: (seed, ranges the strength is drawn from, log-uniform over their union)
+CASES = {
+    "null": (11, None),
+    "rate_gc_linear": (12, [(10.0, 40.0)]),
+    "rate_gc_power": (13, [(0.6, 1.4)]),
+    "specimen_modulus": (14, [(300.0, 400.0), (650.0, 850.0)]),
+    "contact_compliance": (15, [(5.0, 20.0)]),
+    "bar_dispersion": (16, [(12.0, 30.0)]),
+}
+
+
+def draw(rng, ranges):
+    lo, hi = ranges[rng.integers(len(ranges))]
+    return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+
+
+def run(*args):
+    proc = subprocess.run([str(ROOT / "bin" / "peri-shpb"), *map(str, args)], env=ENV,
+                          capture_output=True, text=True, timeout=1500)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    return proc.stdout
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_diagnose_names_the_planted_effect(case, tmp_path):
+    seed, ranges = CASES[case]
+    rng = np.random.default_rng(seed)
+    planted = None if ranges is None else draw(rng, ranges)
+    data = tmp_path / "lab"
+    for k, amplitude in enumerate(PEAK_AMPLITUDES):
+        effect = [] if planted is None else ["--effect", f"{case}={planted:.6g}"]
+        run("plant", "--rate", 30, "--amplitude", amplitude, "--noise", NOISE,
+            "--seed", int(rng.integers(1 << 30)), "--out", data / f"test{k + 1}", *effect)
+    # only what a lab records: nothing in the data names the effect
+    for test in data.iterdir():
+        assert sorted(p.name for p in test.iterdir()) == ["gauges.csv", "test.json"]
+        assert "effect" not in (test / "test.json").read_text()
+    out = tmp_path / "diagnosis"
+    run("diagnose", data, "--out", out)
+    report = json.loads((out / "report.json").read_text())
+    for key in ("cause", "parameters", "error_before", "error_after", "gain", "evidence"):
+        assert key in report
+    found = report["parameters"]
+    summary = {n: round(p["value"], 3) for n, p in found.items()}
+    print(f"{case}: planted {planted}, cause {report['cause']}, fitted {summary}")
+    if planted is None:
+        assert report["cause"] == "none", report["evidence"]["reason"]
+        return
+    allowed = RATE_LAWS if case in RATE_LAWS else {case}
+    assert report["cause"] in allowed, report["evidence"]["reason"]
+    assert found[case]["value"] == pytest.approx(planted, rel=TOLERANCE), summary
+    # the cause's fit is what lowers the errors: the peak is no worse than before
+    gain = report["gain"]["peak_stress_MPa"]
+    assert gain["rms"] >= -1.0
+    assert (out / "report.md").read_text().startswith("# Diagnosis: ")
+    assert (out / "figures" / "misfit_profiles.png").stat().st_size > 10000
