@@ -45,9 +45,9 @@ BASELINE_GC = 43.80
 # every record, measured or simulated, is reduced with the same low-pass filter
 SMOOTHING_S = 1e-6
 WAVE_BINS = 8
-# a simulation of a waveform test runs 1.3 times the measured span of the features after
+# a simulation of a waveform test runs the measured span of the features (2 t_peak + 5 us) after
 # the pulse reaches the disc (plus 5 us): a run that has not peaked by then is far off anyway
-SIMULATED_SPAN_FACTOR = 1.3
+SIMULATED_SPAN_FACTOR = 1.0
 # floors of sigma for the simulation's own scatter (relative to the measured value; the
 # waves relative to the measured incident peak): the peak of runs 0.05% apart in G_c
 # differs by 0.6%, the rate by about 2% (doc/study.rst)

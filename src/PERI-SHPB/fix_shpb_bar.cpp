@@ -39,7 +39,7 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), role(INCIDENT), axis(0), side(1), far_end(FAR_FREE), dispersion(0),
     dispersion_diameter(0.0), poisson_dispersion(0.3), pulse_at(-1.0), face0(0.0),
     face_given(0), center{0.0, 0.0}, center_given(0),
-    stiffness(0.0), stiffness_used(0.0), lead(-1.0), geometry_done(0), ff_steps(0), ff_done(0), offset(0.0),
+    stiffness(0.0), stiffness_used(0.0), lead(-1.0), output_each_run(1), geometry_done(0), ff_steps(0), ff_done(0), offset(0.0),
     force_last(0.0), contact_energy(0.0), ncontact(0.0)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix shpb/bar (incident|transmitted x|y|z)", error);
@@ -160,11 +160,15 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
       need(2, "output");
       output_file = arg[iarg + 1];
       iarg += 2;
+    } else if (key == "output_each_run") {
+      need(2, "output_each_run");
+      output_each_run = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
     } else {
       error->all(FLERR,
                  "Unknown fix shpb/bar keyword '{}' (known: side file bar length diameter "
                  "density youngs poisson pulse far_end gauge face center stiffness lead "
-                 "dispersion dispersion_diameter pulse_at output)",
+                 "dispersion dispersion_diameter pulse_at output output_each_run)",
                  key);
     }
   }
@@ -656,7 +660,25 @@ double FixShpbBar::compute_vector(int n)
 
 void FixShpbBar::post_run()
 {
-  if (!output_file.empty()) write_gauges();
+  if (!output_file.empty() && output_each_run) write_gauges();
+}
+
+/* ----------------------------------------------------------------------
+   fix_modify ID write_output: the gauge file now, for decks that run in many short runs
+   with output_each_run no (writing, with its record extension, after each would cost more
+   than the runs)
+------------------------------------------------------------------------- */
+
+int FixShpbBar::modify_param(int narg, char **arg)
+{
+  if (narg < 1 || strcmp(arg[0], "write_output") != 0) return 0;
+  if (output_file.empty())
+    error->all(FLERR, "Fix_modify {} write_output: fix shpb/bar has no output file (keyword "
+                      "output FILE)", id);
+  if (!bar)
+    error->all(FLERR, "Fix_modify {} write_output: no run yet, the bar has no record", id);
+  write_gauges();
+  return 1;
 }
 
 /* ----------------------------------------------------------------------

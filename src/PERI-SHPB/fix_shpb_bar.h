@@ -37,6 +37,7 @@ class FixShpbBar : public Fix {
   void setup(int) override;
   void post_force(int) override;
   void post_run() override;
+  int modify_param(int, char **) override;
   double compute_scalar() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
@@ -73,6 +74,7 @@ class FixShpbBar : public Fix {
   double stiffness_used;
   double lead;           // fast-forward stops this far ahead of the specimen end
   std::string output_file;
+  int output_each_run;    // write output_file after every run (else on fix_modify write_output)
 
   int geometry_done;     // face and axis position fixed (at the first set-up)
   long ff_steps;         // bar steps taken before the first specimen step
