@@ -353,3 +353,28 @@ def test_pulse_at_gives_back_the_measured_wave_at_its_gauge(tmp_path):
     assert body[0] == body[1]
     assert np.array_equal(runs["plain_given"].thermo()["f_inc[2]"],
                           runs["plain_default"].thermo()["f_inc[2]"])
+
+
+def test_output_once_at_the_end_equals_output_after_every_run(tmp_path):
+    """output_each_run no + fix_modify write_output after chunked runs writes the same file
+    as writing after every run; before any run, or without output, it is an error."""
+    chunked = "\n".join(["run 100 pre no post no"] * 4)
+    pulse = "pulse halfsine 1e8 1e-5"
+    every = run_ok(bar_deck(incident=pulse, extra="", nsteps=100) + chunked, tmp_path / "every")
+    once = run_ok(bar_deck(incident=f"{pulse} output_each_run no", nsteps=100) + chunked
+                  + "\nfix_modify inc write_output\n", tmp_path / "once")
+    assert every and once
+    assert (tmp_path / "once" / "inc.csv").read_text() == (tmp_path / "every" / "inc.csv").read_text()
+    # the transmitted bar kept output_each_run yes: written after the last run anyway
+    assert (tmp_path / "once" / "tra.csv").read_text() == (tmp_path / "every" / "tra.csv").read_text()
+    early = SPECIMEN.format(gc="constant 1e12") + f"""
+fix             inc all shpb/bar incident y {pulse} output inc.csv output_each_run no
+fix             tra all shpb/bar transmitted y
+fix_modify      inc write_output
+"""
+    res = run(early, tmp_path / "early")
+    assert res.returncode > 0 and "no run yet" in res.error, res.error
+    nofile = bar_deck(incident=pulse, nsteps=10).replace(" output inc.csv", "") + \
+        "fix_modify inc write_output\n"
+    res = run(nofile, tmp_path / "nofile")
+    assert res.returncode > 0 and "has no output file" in res.error, res.error
