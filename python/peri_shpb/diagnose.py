@@ -337,20 +337,21 @@ def search(candidate: Candidate, tests: list, baseline: np.ndarray, measured, si
 
     def give_up(totals):
         best = min(totals, key=totals.get)
-        # a bracketed best far worse than the baseline: refining it tells nothing
         if min(totals) < best < max(totals) and \
                 totals[best] > 2 * base_total + SIGNIFICANT_DELTA_CHI2:
-            return True
-        # every evaluation worse than the baseline, and the misfit falling towards the end
-        # of the range where the extension becomes the baseline: it does not help
+            return "its bracketed best is more than twice the baseline's misfit"
         end = {-1: min(totals), 1: max(totals)}.get(candidate.baseline_end)
-        return end is not None and best == end and totals[best] > base_total
+        if end is not None and best == end and totals[best] > base_total:
+            return (f"every evaluation is worse than the baseline and the misfit falls towards "
+                    f"the baseline's end of the range ({candidate.baseline})")
+        return None
 
-    minimise(evaluate_many, u0, candidate.step, candidate.u_bounds, max_evaluations,
-             tolerance=0.02, give_up=give_up)
+    _, stopped = minimise(evaluate_many, u0, candidate.step, candidate.u_bounds,
+                          max_evaluations, tolerance=0.02, give_up=give_up)
     us = sorted(evaluated)
     fit = fit_extension(candidate.name, us, [evaluated[u] for u in us], measured, sigma,
                         chi2_baseline, dof=int(np.isfinite(measured).sum()) - 1)
+    fit.stopped = stopped
     return fit, evaluated
 
 
@@ -488,7 +489,7 @@ def parameter_entry(candidate: Candidate, fit: ExtensionFit, evaluated: dict) ->
             "evaluations": [[candidate.to_value(u), float(fit.per_test_chi2[i].sum())]
                             for i, u in enumerate(us)],
             "heldout_values": [candidate.to_value(u) for u in fit.heldout_u],
-            "baseline": candidate.baseline}
+            "search_stopped": fit.stopped, "baseline": candidate.baseline}
 
 
 def build_report(tests, baseline, measured, sigma, chi2_base, fits, evaluations, cause,

@@ -183,6 +183,8 @@ def markdown(result: dict, wave_figures=()) -> str:
                      f"{ext['scaled_misfit_drop']:.1f} | {ext['heldout_misfit']:.1f} | "
                      f"{100 * ext['heldout_gain']:.1f}% | "
                      f"{'yes' if ext['significant'] else 'no'} |")
+    lines += [""] + [f"- {name}: search stopped: {entry.get('search_stopped', '?')}; baseline "
+                     f"{entry['baseline']}" for name, entry in result["parameters"].items()]
     lines += ["", f"Rule: {ev['rule']}.", "", "![misfit profiles](figures/misfit_profiles.png)",
               "", "![peaks](figures/peaks.png)", "", "## Noise", ""]
     noise = ev["noise"]

@@ -84,26 +84,29 @@ def next_point(evaluated: dict, bounds: tuple, step: float, tolerance: float):
 
 
 def minimise(evaluate_many, u0: float, step: float, bounds: tuple, max_evaluations: int,
-             tolerance: float = 0.02, give_up=None) -> dict:
+             tolerance: float = 0.02, give_up=None) -> tuple[dict, str]:
     """One-dimensional minimisation: `evaluate_many(list of u)` returns their misfits (the
     first bracket u0 - step, u0, u0 + step is evaluated at once); then one point at a time
     from next_point, the step halving once the minimum is bracketed and growing by half
-    while the search walks towards it. `give_up(totals)` may end the search early.
-    Returns {u: misfit}."""
+    while the search walks towards it. `give_up(totals)` may end the search early with a
+    reason. Returns ({u: misfit}, why the search stopped)."""
     lo, hi = bounds
     u0 = float(np.clip(u0, lo + step, hi - step))
     first = [u0 - step, u0, u0 + step]
     totals = dict(zip(first, evaluate_many(first)))
     while len(totals) < max_evaluations:
-        if give_up is not None and give_up(totals):
-            break
+        reason = give_up(totals) if give_up is not None else None
+        if reason:
+            return totals, reason
         u = next_point(totals, bounds, step, tolerance)
         if u is None:
-            break
+            best = min(totals, key=totals.get)
+            on_bound = abs(best - lo) < 1e-12 or abs(best - hi) < 1e-12
+            return totals, "the best point is on a bound" if on_bound else "converged"
         totals[u] = evaluate_many([u])[0]
         best = min(totals, key=totals.get)
         step = max(step / 2, tolerance) if min(totals) < best < max(totals) else step * 1.5
-    return totals
+    return totals, f"{max_evaluations} evaluations"
 
 
 def interpolate_features(us: np.ndarray, features: np.ndarray, u: float) -> np.ndarray:
@@ -141,6 +144,7 @@ class ExtensionFit:
     heldout_chi2: float
     heldout_u: list = field(default_factory=list)
     dof: int = 1
+    stopped: str = ""                 # why the search ended
 
     @property
     def delta_chi2(self) -> float:

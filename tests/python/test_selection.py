@@ -27,7 +27,7 @@ def test_parabola_vertex_and_its_refusals():
 
 
 def search(f, u0, step, bounds, evaluations=8):
-    return minimise(lambda us: [f(u) for u in us], u0, step, bounds, evaluations, 1e-3)
+    return minimise(lambda us: [f(u) for u in us], u0, step, bounds, evaluations, 1e-3)[0]
 
 
 def test_the_search_walks_to_an_unbracketed_minimum_and_stops_on_it():
@@ -99,3 +99,12 @@ def test_summary_noise_is_the_scatter_about_a_line():
     assert 0.015 < relative_scatter_about_line(x, noisy) < 0.07
     assert relative_scatter_about_line(x, y) == pytest.approx(0.0, abs=1e-12)
     assert relative_scatter_about_line(x[:3], y[:3]) is None
+
+
+def test_the_search_says_why_it_stopped():
+    f = lambda us: [(u - 0.4) ** 2 for u in us]                      # noqa: E731
+    assert minimise(f, 0.0, 0.3, (-2.0, 2.0), 12, 1e-3)[1] == "converged"
+    assert minimise(f, 0.0, 0.3, (-2.0, 2.0), 3, 1e-3)[1] == "3 evaluations"
+    assert minimise(lambda us: list(us), 0.0, 0.3, (-1.0, 1.0), 12, 1e-3)[1] == \
+        "the best point is on a bound"
+    assert minimise(f, 0.0, 0.3, (-2.0, 2.0), 12, 1e-3, give_up=lambda t: "enough")[1] == "enough"
