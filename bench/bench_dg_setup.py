@@ -35,6 +35,7 @@ VARIANTS = [
     ("gauss 3 + corr", "quadrature gauss 3 correction energy"),
     ("gauss 4 + corr", "quadrature gauss 4 correction energy"),
     ("reference + corr", "quadrature reference correction energy"),
+    ("gauss 3 + iso", "quadrature gauss 3 correction isotropic"),
 ]
 
 DX = 1e-4
@@ -77,11 +78,15 @@ def main():
     ap.add_argument("--n", type=int, nargs=3, default=[32, 32, 30])
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--repeat", type=int, default=2)
+    ap.add_argument("--only", nargs="*", help="variant names to run (default all); none is added")
     args = ap.parse_args()
+    variants = VARIANTS
+    if args.only:
+        variants = [v for v in VARIANTS if v[0] in set(args.only) | {"none"}]
     best = {}
     with tempfile.TemporaryDirectory() as tmp:
         for rep in range(args.repeat):
-            for name, fixargs in VARIANTS:
+            for name, fixargs in variants:
                 if rep > 0 and name.startswith("reference"):
                     continue    # minutes per run at the default size: timed once
                 r = one(tmp, name, fixargs, args.n, args.steps)
@@ -96,7 +101,7 @@ def main():
     print(f"{'variant':18s}{'bonds':>10s}{'set-up s':>10s}{'x none':>8s}{'us/bond':>9s}"
           f"{'ms/step':>9s}{'x none':>8s}{'ns/bond/step':>14s}{'x none':>8s}")
     base = best["none"]
-    for name, _ in VARIANTS:
+    for name, _ in variants:
         r = best[name]
         per_bond = r["step"] / r["bonds"] * 1e9
         base_per_bond = base["step"] / base["bonds"] * 1e9

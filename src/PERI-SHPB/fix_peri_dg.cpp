@@ -75,8 +75,10 @@ FixPeriDG::FixPeriDG(LAMMPS *lmp, int narg, char **arg) :
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix peri/dg correction", error);
       if (strcmp(arg[iarg + 1], "none") == 0) correction = 0;
       else if (strcmp(arg[iarg + 1], "energy") == 0) correction = 1;
+      else if (strcmp(arg[iarg + 1], "isotropic") == 0)
+        correction = 2;
       else
-        error->all(FLERR, "Unknown fix peri/dg correction '{}': use none or energy",
+        error->all(FLERR, "Unknown fix peri/dg correction '{}': use none, energy or isotropic",
                    arg[iarg + 1]);
       iarg += 2;
     } else {
@@ -99,7 +101,8 @@ FixPeriDG::FixPeriDG(LAMMPS *lmp, int narg, char **arg) :
   maxexchange_dynamic = 1;
   maxexchange = 1 + PER_PARTNER * maxpartner + PER_ATOM;
 
-  comm_forward = 3;
+  fit_tensor = nullptr;    // only set while the isotropic fit runs
+  comm_forward = PeriShpb::QUARTIC_COMPONENTS;    // point factors (3) or a fit tensor (15)
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
@@ -159,8 +162,10 @@ void FixPeriDG::init()
     int dim;
     auto compat = (int *) force->pair->extract("compat", dim);
     if (compat && *compat)
-      error->all(FLERR, "Fix peri/dg correction energy is not available with pair_style "
-                        "peri/pmb/rate compat (compat mode reproduces peri/pmb)");
+      error->all(FLERR,
+                 "Fix peri/dg correction {} is not available with pair_style "
+                 "peri/pmb/rate compat (compat mode reproduces peri/pmb)",
+                 correction == 2 ? "isotropic" : "energy");
   }
   if (first) {
     neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL)
@@ -303,7 +308,8 @@ void FixPeriDG::build_family()
     intact_volume[i] = family_volume[i];
     point_factor[i][0] = point_factor[i][1] = point_factor[i][2] = 1.0;
   }
-  if (correction) surface_correction(ilist, inum);
+  if (correction == 1) surface_correction(ilist, inum);
+  if (correction == 2) isotropic_correction(ilist, inum);
 
   if (domain->xperiodic || domain->yperiodic || domain->zperiodic) {
     for (int i = 0; i < nlocal; i++)
@@ -324,8 +330,8 @@ void FixPeriDG::build_family()
     utils::logmesg(lmp,
                    "fix peri/dg: {} bonds, {:.4g} partners per particle, quadrature {}, "
                    "surface correction {}\n",
-                   nbond / 2, atom->natoms ? (double) nbond / atom->natoms : 0.0,
-                   quadrature_name(), correction ? "energy" : "none");
+                   nbond / 2, atom->natoms ? (double) nbond / atom->natoms : 0.0, quadrature_name(),
+                   correction == 2 ? "isotropic" : (correction ? "energy" : "none"));
 }
 
 /* ----------------------------------------------------------------------
@@ -377,9 +383,128 @@ void FixPeriDG::surface_correction(int *ilist, int inum)
   }
 }
 
+/* ----------------------------------------------------------------------
+   isotropic surface correction: per-bond factors f_ij >= ISO_MIN_FACTOR fitted so that each
+   point's bond-based stiffness tensor is the isotropic one (least squares over all points,
+   Tikhonov term towards 1), by ISO_SWEEPS projected-gradient sweeps with Nesterov momentum.
+   Every sweep is a Jacobi sweep (all bonds from the residuals of the previous iterate), and the
+   residual tensors of ghost partners are communicated before it: the result does not depend on
+   the number of ranks, and both ends of a bond compute the same factor.
+------------------------------------------------------------------------- */
+
+static constexpr int ISO_SWEEPS = 200;
+static constexpr double ISO_MIN_FACTOR = 0.05;
+static constexpr double ISO_ALPHA = 1e-3;
+
+void FixPeriDG::isotropic_correction(int *ilist, int inum)
+{
+  if (domain->dimension != 3)
+    error->all(FLERR, "Fix peri/dg correction isotropic is available in 3d only");
+  constexpr int NQ = PeriShpb::QUARTIC_COMPONENTS;
+  int dim;
+  auto cmod = (double **) force->pair->extract("micro_modulus", dim);
+  auto horizon = (double **) force->pair->extract("horizon", dim);
+  double **x = atom->x;
+  double *vfrac = atom->vfrac;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+
+  // partner index of every slot (closest image), and the bond weights a = c |xi| V w / 2
+  std::vector<int> first_slot(nlocal + 1, 0);
+  for (int ii = 0; ii < inum; ii++) first_slot[ilist[ii] + 1] = npartner[ilist[ii]];
+  for (int i = 0; i < nlocal; i++) first_slot[i + 1] += first_slot[i];
+  const int nslot = first_slot[nlocal];
+  std::vector<int> other(nslot);
+  std::vector<double> bond_weight(nslot), iterate(nslot, 1.0), previous(nslot, 1.0),
+      next(nslot, 1.0);
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    for (int jj = 0; jj < npartner[i]; jj++) {
+      const int j = domain->closest_image(i, atom->map(partner[i][jj]));
+      if (j < 0) error->one(FLERR, "Fix peri/dg: a partner is missing while building the family");
+      const int s = first_slot[i] + jj;
+      other[s] = j;
+      bond_weight[s] = 0.5 * cmod[type[i]][type[j]] * r0[i][jj] * vfrac[j] * weight[i][jj];
+    }
+  }
+  auto monomials = [&](int i, int j, double *t) {
+    const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+    PeriShpb::quartic_monomials(xi, t);
+  };
+  // point tensors sum_j a_ij f_ij T_ij (minus C if subtract) of the owned points, into fit_tensor
+  std::vector<double> target(NQ);
+  auto point_tensors = [&](const std::vector<double> &factor, bool subtract) {
+    double t[NQ];
+    for (int i = 0; i < nlocal; i++) {
+      double *out = fit_tensor[i];
+      for (int d = 0; d < NQ; d++) out[d] = 0.0;
+      for (int s = first_slot[i]; s < first_slot[i + 1]; s++) {
+        monomials(i, other[s], t);
+        for (int d = 0; d < NQ; d++) out[d] += bond_weight[s] * factor[s] * t[d];
+      }
+      if (subtract) {
+        // Young's modulus the micro-modulus stands for (the inverse of micro_modulus_3d)
+        const double c = cmod[type[i]][type[i]], delta = horizon[type[i]][type[i]];
+        PeriShpb::isotropic_bond_stiffness(c * PeriShpb::PI * pow(delta, 4) / 12.0, target.data());
+        for (int d = 0; d < NQ; d++) out[d] -= target[d];
+      }
+    }
+  };
+
+  memory->create(fit_tensor, MAX(nall, 1), NQ, "peri/dg:fit_tensor");
+  double **curvature = nullptr;
+  memory->create(curvature, MAX(nall, 1), NQ, "peri/dg:curvature");
+  point_tensors(iterate, false);
+  comm->forward_comm(this);
+  for (int i = 0; i < nall; i++)
+    for (int d = 0; d < NQ; d++) curvature[i][d] = fit_tensor[i][d];
+
+  double t[NQ];
+  for (int sweep = 0; sweep < ISO_SWEEPS; sweep++) {
+    point_tensors(iterate, true);
+    comm->forward_comm(this);
+    const double beta = PeriShpb::isotropic_fit_momentum(sweep);
+    for (int i = 0; i < nlocal; i++)
+      for (int s = first_slot[i]; s < first_slot[i + 1]; s++) {
+        const int j = other[s];
+        monomials(i, j, t);
+        next[s] = PeriShpb::isotropic_fit_update(bond_weight[s], t, fit_tensor[i], fit_tensor[j],
+                                                 curvature[i], curvature[j], iterate[s], ISO_ALPHA,
+                                                 ISO_MIN_FACTOR);
+      }
+    for (int s = 0; s < nslot; s++) {
+      iterate[s] = next[s] + beta * (next[s] - previous[s]);
+      previous[s] = next[s];
+    }
+  }
+  memory->destroy(curvature);
+  memory->destroy(fit_tensor);
+  fit_tensor = nullptr;
+
+  double mymin = 1.0, mymax = 1.0, allmin, allmax;
+  for (int i = 0; i < nlocal; i++)
+    for (int s = first_slot[i]; s < first_slot[i + 1]; s++) {
+      modulus_factor[i][s - first_slot[i]] = previous[s];
+      mymin = MIN(mymin, previous[s]);
+      mymax = MAX(mymax, previous[s]);
+    }
+  MPI_Allreduce(&mymin, &allmin, 1, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(&mymax, &allmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (comm->me == 0)
+    utils::logmesg(lmp,
+                   "fix peri/dg: isotropic correction, {} sweeps, bond factors {:.4g} to {:.4g}\n",
+                   ISO_SWEEPS, allmin, allmax);
+}
+
 int FixPeriDG::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
 {
   int m = 0;
+  if (fit_tensor) {
+    for (int k = 0; k < n; k++)
+      for (int d = 0; d < PeriShpb::QUARTIC_COMPONENTS; d++) buf[m++] = fit_tensor[list_[k]][d];
+    return m;
+  }
   for (int k = 0; k < n; k++)
     for (int d = 0; d < 3; d++) buf[m++] = point_factor[list_[k]][d];
   return m;
@@ -388,6 +513,11 @@ int FixPeriDG::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*
 void FixPeriDG::unpack_forward_comm(int n, int first_, double *buf)
 {
   int m = 0;
+  if (fit_tensor) {
+    for (int i = first_; i < first_ + n; i++)
+      for (int d = 0; d < PeriShpb::QUARTIC_COMPONENTS; d++) fit_tensor[i][d] = buf[m++];
+    return;
+  }
   for (int i = first_; i < first_ + n; i++)
     for (int d = 0; d < 3; d++) point_factor[i][d] = buf[m++];
 }

@@ -74,7 +74,7 @@ class FixPeriDG : public Fix {
  protected:
   int quadrature_mode;
   int gauss_points;    // per axis, for QUAD_GAUSS
-  int correction;      // 1: energy-equivalence surface correction
+  int correction;      // 1: energy-equivalence, 2: isotropic surface correction
   int first;           // 1 until the family has been built
   bigint version;      // incremented whenever the family is (re)built or restored
   int maxpartner;
@@ -84,6 +84,7 @@ class FixPeriDG : public Fix {
   double **weight;     // quadrature weight of the partner's volume
   double **modulus_factor;    // bond micro-modulus / bulk micro-modulus (surface correction)
   double **point_factor;      // per-point, per-axis energy factors g_x, g_y, g_z
+  double **fit_tensor;        // per-point 4th-order tensors forwarded during the isotropic fit
   double *family_volume, *intact_volume;    // sum of V_j w_ij over all / intact bonds
   double *nintact;                          // number of intact bonds
   double *strain_rate, *gc;                 // per-point rate and G_c the pair style used
@@ -92,6 +93,7 @@ class FixPeriDG : public Fix {
 
   void build_family();
   void surface_correction(int *, int);
+  void isotropic_correction(int *, int);
   double family_radius() const;
   double cell_size(double) const;
   const char *quadrature_name() const;

@@ -488,4 +488,73 @@ double lattice_bulk_micro_modulus(double youngs, double horizon, double spacing,
   return classical_strain_energy_density(youngs, strain, dimension) / unit_energy;
 }
 
+/* ---------------------------------------------------------------------- */
+
+namespace {
+  // exponents (p, q, r) of the 15 quartic monomials and their multiplicities 4!/(p! q! r!)
+  const int QUARTIC_EXPONENTS[QUARTIC_COMPONENTS][3] = {
+      {4, 0, 0}, {3, 1, 0}, {3, 0, 1}, {2, 2, 0}, {2, 1, 1}, {2, 0, 2}, {1, 3, 0}, {1, 2, 1},
+      {1, 1, 2}, {1, 0, 3}, {0, 4, 0}, {0, 3, 1}, {0, 2, 2}, {0, 1, 3}, {0, 0, 4}};
+  const double QUARTIC_MULTIPLICITY[QUARTIC_COMPONENTS] = {1,  4, 4, 6, 12, 6, 4, 12,
+                                                           12, 4, 1, 4, 6,  4, 1};
+}    // namespace
+
+void quartic_monomials(const double *bond_vector, double *monomials)
+{
+  const double length = length3(bond_vector);
+  require_positive(length, "bond length");
+  const double n[3] = {bond_vector[0] / length, bond_vector[1] / length, bond_vector[2] / length};
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) {
+    double value = 1.0;
+    for (int k = 0; k < 3; k++)
+      for (int e = 0; e < QUARTIC_EXPONENTS[m][k]; e++) value *= n[k];
+    monomials[m] = value;
+  }
+}
+
+double quartic_inner(const double *a, const double *b)
+{
+  double sum = 0.0;
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) sum += QUARTIC_MULTIPLICITY[m] * a[m] * b[m];
+  return sum;
+}
+
+void isotropic_bond_stiffness(double youngs, double *components)
+{
+  const double lame = 0.4 * youngs;
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) {
+    const int *e = QUARTIC_EXPONENTS[m];
+    const bool axis = e[0] == 4 || e[1] == 4 || e[2] == 4;
+    const bool pairs =
+        (e[0] == 2 || e[0] == 0) && (e[1] == 2 || e[1] == 0) && (e[2] == 2 || e[2] == 0);
+    // xxxx: three pairings, each d_xx d_xx; xxyy: one (d_xx d_yy); anything odd: none
+    components[m] = axis ? 3.0 * lame : (pairs ? lame : 0.0);
+  }
+}
+
+double isotropic_fit_update(double bond_weight, const double *monomials, const double *residual_i,
+                            const double *residual_j, const double *curvature_i,
+                            const double *curvature_j, double factor, double alpha,
+                            double min_factor)
+{
+  double gradient = 0.0, curvature = 0.0;
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) {
+    const double weight = QUARTIC_MULTIPLICITY[m] * monomials[m];
+    gradient += weight * (residual_i[m] + residual_j[m]);
+    curvature += weight * (curvature_i[m] + curvature_j[m]);
+  }
+  gradient += alpha * bond_weight * (factor - 1.0);
+  curvature += alpha * bond_weight;
+  if (!(curvature > 0.0)) return factor;
+  return std::max(min_factor, factor - gradient / curvature);
+}
+
+double isotropic_fit_momentum(int sweep)
+{
+  double t = 1.0;
+  for (int k = 0; k < sweep; k++) t = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * t * t));
+  const double next = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * t * t));
+  return (t - 1.0) / next;
+}
+
 }    // namespace PeriShpb

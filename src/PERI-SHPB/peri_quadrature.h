@@ -180,6 +180,45 @@ double corrected_critical_stretch(double critical_stretch, double bond_modulus_f
 double lattice_bulk_micro_modulus(double youngs, double horizon, double spacing,
                                   int points_per_axis, int dimension = 3, double thickness = 1.0);
 
+/* ----------------------------------------------------------------------
+   Isotropic surface correction: a sign-constrained fit of per-bond micro-modulus factors
+   f_ij = c_ij / c >= min_factor (one per bond, shared by its two ends) so that each point's
+   bond-based stiffness tensor D_i = 1/2 sum_j c f_ij |xi| V_j w_ij n n n n is, in the least-
+   squares (Frobenius) sense over all points, the isotropic one of lambda = mu = 0.4 E, with a
+   Tikhonov term alpha sum_b a_b^2 (f_b - 1)^2 towards the bulk (a_b = c |xi| V w / 2).
+
+   A fully symmetric 4th-order tensor is held as its 15 components on the monomials
+   n_x^p n_y^q n_z^r (p + q + r = 4, p descending, then q descending); the Frobenius product
+   weights each by its multiplicity 4!/(p! q! r!), so that <n n n n, m m m m> = (n.m)^4.
+------------------------------------------------------------------------- */
+
+constexpr int QUARTIC_COMPONENTS = 15;
+
+// the 15 monomials of n = bond_vector / |bond_vector| (even in n: the same for -bond_vector)
+void quartic_monomials(const double *bond_vector, double *monomials);
+
+// Frobenius product of two fully symmetric 4th-order tensors given by their 15 components
+double quartic_inner(const double *a, const double *b);
+
+// the isotropic stiffness lambda (d_ab d_cd + d_ac d_bd + d_ad d_bc), lambda = mu = 0.4 E
+void isotropic_bond_stiffness(double youngs, double *components);
+
+// One projected, diagonally preconditioned gradient step for a bond's factor:
+//   f' = max(min_factor, f - (<T, R_i + R_j> + alpha a (f - 1)) / (<T, K_i + K_j> + alpha a))
+// T = the bond's monomials, a = its weight c |xi| V w / 2, R = D(f) - C the residual tensors of
+// its two ends, K = sum_j a_j T_j their tensors with every factor 1. The denominator is the
+// absolute row sum of the Hessian (all products (n.m)^4 are >= 0), so the step never
+// overshoots and a sweep of it over all bonds does not raise the objective. The result is
+// symmetric in the two ends bit for bit (IEEE addition commutes).
+double isotropic_fit_update(double bond_weight, const double *monomials, const double *residual_i,
+                            const double *residual_j, const double *curvature_i,
+                            const double *curvature_j, double factor, double alpha,
+                            double min_factor);
+
+// Nesterov momentum weight of sweep k (k = 0, 1, ...): (t_k - 1) / t_{k+1} with t_0 = 1,
+// t_{k+1} = (1 + sqrt(1 + 4 t_k^2)) / 2. Depends only on k: the same on every rank.
+double isotropic_fit_momentum(int sweep);
+
 }    // namespace PeriShpb
 
 #endif

@@ -46,10 +46,10 @@ run             0
 """
 
 
-def energy_errors(tmp_path, fixargs):
+def energy_errors(tmp_path, fixargs, nranks=1, classes=False):
     centre = (N - 1) / 2 * DX    # lattice points run from 0 to (N-1) dx... inclusive of edges
     res = run_ok(ENERGY.format(E=YOUNGS, skin=0.2 * DX, fixargs=fixargs, centre=centre,
-                               eps=EPS), tmp_path)
+                               eps=EPS), tmp_path, np=nranks)
     (_, d), = read_dump(tmp_path / "energy.dump")
     w_classical = 0.6 * YOUNGS * EPS**2
     err = d["c_pe"] / w_classical - 1
@@ -60,6 +60,10 @@ def energy_errors(tmp_path, fixargs):
     face = (depth == 0.0) & (np.sum((pos == lo) | (pos == hi), axis=0) == 1)
     edge = np.sum((pos == lo) | (pos == hi), axis=0) == 2
     assert interior.sum() >= 8 and face.sum() > 50 and edge.sum() > 10
+    if classes:
+        corner = np.sum((pos == lo) | (pos == hi), axis=0) == 3
+        return {"interior": np.max(np.abs(err[interior])), "face": np.max(np.abs(err[face])),
+                "edge": np.max(np.abs(err[edge])), "corner": np.max(np.abs(err[corner]))}, d, res
     return (np.max(np.abs(err[interior])), np.max(np.abs(err[face])), np.max(np.abs(err[edge])),
             d)
 
@@ -148,3 +152,77 @@ run             0
     plain, corrected = results.values()
     assert plain < 0.8
     assert abs(corrected - 1) < 0.10 and abs(corrected - 1) < 0.3 * abs(plain - 1)
+
+
+ISO = "quadrature gauss 3 correction isotropic"
+
+
+def iso_factor_range(log):
+    import re
+
+    lo, hi = re.search(r"isotropic correction, \d+ sweeps, bond factors (\S+) to (\S+)",
+                       log).groups()
+    return float(lo), float(hi)
+
+
+def test_energy_density_isotropic_correction(tmp_path):
+    """correction isotropic (sign-constrained fit of per-bond factors to the isotropic stiffness
+    tensor) under the body-diagonal strain. Measured: interior 0.006%, face 0.20%, edge 25.8%,
+    corner 51.0%; factors 0.05 to 22.2. The face and interior targets (2%, 0.5%) are met; edges
+    and corners are not, and cannot be by any fit with positive moduli: a point's family in a
+    quarter (eighth) space cannot form the isotropic tensor (per-point NNLS bound, all bonds
+    free: 27.6% (47.8%) of |C| in the Frobenius norm; bench/proto_iso_bound.py)."""
+    err, d, res = energy_errors(tmp_path, ISO, classes=True)
+    print({k: f"{v:.3%}" for k, v in err.items()})
+    assert err["interior"] < 0.001
+    assert err["face"] < 0.005
+    assert err["edge"] < 0.30 and err["corner"] < 0.55    # what is achieved: see above
+    lo, hi = iso_factor_range(res.log)
+    assert lo >= 0.05 - 1e-12 and hi < 30.0
+
+
+def test_isotropic_correction_rank_independent(tmp_path):
+    """The fit is a sequence of Jacobi sweeps with the residuals of ghost partners forwarded
+    before each: per-site energies agree on 1, 2 and 3 ranks (to summation-order rounding)."""
+    def by_site(d):
+        site = np.rint(np.stack([d["x"], d["y"], d["z"]]) / DX).astype(np.int64)
+        order = np.lexsort(site)
+        return d["c_pe"][order]
+
+    ref = None
+    for np_ in (1, 2, 3):
+        _, d, res = energy_errors(tmp_path / f"np{np_}", ISO, nranks=np_, classes=True)
+        pe = by_site(d)
+        if ref is None:
+            ref = pe
+        else:
+            assert np.max(np.abs(pe / ref - 1)) < 1e-10, np_
+
+
+def test_bar_modulus_isotropic_correction(tmp_path):
+    """The bar of test_bar_modulus_from_a_uniaxial_stress_field with correction isotropic.
+    Measured: 1.0019 E (gauss 3 + energy: 1.058 E); the 2% target is met."""
+    import re
+
+    eps = 1e-6
+    deck = block(30, 6, 6, dx=DX, m=3.0) + f"""
+pair_style      peri/pmb/rate
+pair_coeff      * * youngs {YOUNGS} horizon ${{delta}} gc constant 1e12
+neighbor        {0.2 * DX} bin
+fix             PD all peri/dg {ISO}
+compute         pe all pe/atom
+compute         pesum all reduce sum c_pe
+run             0
+variable        ux atom {eps}*x
+variable        uy atom {-0.25 * eps}*y
+variable        uz atom {-0.25 * eps}*z
+displace_atoms  all move v_ux v_uy v_uz units box
+thermo_style    custom step c_pesum
+thermo_modify   format float %.15g
+run             0
+"""
+    res = run_ok(deck, tmp_path)
+    natoms = int(re.search(r"Created (\d+) atoms", res.log).group(1))
+    e_eff = 2 * res.thermo()["c_pesum"][-1] / natoms / eps**2 / YOUNGS
+    print(f"isotropic: E_eff/E = {e_eff:.4f}")
+    assert abs(e_eff - 1) < 0.02

@@ -641,3 +641,115 @@ TEST_F(SurfaceCorrectedBlock, DiagonalUniaxialStrainEnergy)
     }
   }
 }
+
+/* ----------------------------------------------------------------------
+   isotropic surface correction: the sign-constrained fit of per-bond factors
+------------------------------------------------------------------------- */
+
+TEST(IsotropicCorrection, QuarticProductIsFourthPowerOfCosine)
+{
+  const double a[3] = {0.3, -1.2, 0.7}, b[3] = {-0.5, 0.4, 2.0};
+  double ta[QUARTIC_COMPONENTS], tb[QUARTIC_COMPONENTS];
+  quartic_monomials(a, ta);
+  quartic_monomials(b, tb);
+  const double cosine = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / (norm3(a) * norm3(b));
+  EXPECT_NEAR(quartic_inner(ta, tb), std::pow(cosine, 4), 1e-14);
+  EXPECT_NEAR(quartic_inner(ta, ta), 1.0, 1e-14);
+  // even in n, bit for bit: both ends of a bond see the same monomials
+  const double minus_a[3] = {-a[0], -a[1], -a[2]};
+  double tm[QUARTIC_COMPONENTS];
+  quartic_monomials(minus_a, tm);
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) EXPECT_EQ(tm[m], ta[m]);
+  const double zero[3] = {0.0, 0.0, 0.0};
+  EXPECT_THROW(quartic_monomials(zero, ta), std::invalid_argument);
+}
+
+TEST(IsotropicCorrection, IsotropicStiffnessGivesClassicalEnergy)
+{
+  // C : d d d d = lambda + 2 mu = 3 lambda = 1.2 E for every direction; W = 0.6 E eps^2
+  const double youngs = 2.0;
+  double c[QUARTIC_COMPONENTS];
+  isotropic_bond_stiffness(youngs, c);
+  for (const auto &d : sample_offsets(1.0, 3)) {
+    if (norm3(d.data()) == 0.0) continue;
+    double t[QUARTIC_COMPONENTS];
+    quartic_monomials(d.data(), t);
+    double strain[9];
+    uniaxial_strain_tensor(d.data(), 1.0, strain);
+    EXPECT_NEAR(0.5 * quartic_inner(c, t), classical_strain_energy_density(youngs, strain), 1e-13);
+  }
+}
+
+TEST(IsotropicCorrection, UpdateIsSymmetricAndBounded)
+{
+  const double v[3] = {1.0, 2.0, 2.0};
+  double t[QUARTIC_COMPONENTS], ri[QUARTIC_COMPONENTS], rj[QUARTIC_COMPONENTS],
+      ki[QUARTIC_COMPONENTS], kj[QUARTIC_COMPONENTS];
+  quartic_monomials(v, t);
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) {
+    ri[m] = 0.1 * std::sin(m + 1.0);
+    rj[m] = 0.3 * std::cos(2.0 * m);
+    ki[m] = kj[m] = 2.0 * t[m];
+  }
+  const double fij = isotropic_fit_update(0.7, t, ri, rj, ki, kj, 1.3, 1e-3, 0.05);
+  const double fji = isotropic_fit_update(0.7, t, rj, ri, kj, ki, 1.3, 1e-3, 0.05);
+  EXPECT_EQ(fij, fji);
+  // a point far too stiff drives the factor down to the bound, never below it
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) ri[m] = rj[m] = 100.0 * t[m];
+  EXPECT_EQ(isotropic_fit_update(0.7, t, ri, rj, ki, kj, 1.3, 1e-3, 0.05), 0.05);
+  // at the bulk with no residual the factor stays 1
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) ri[m] = rj[m] = 0.0;
+  EXPECT_EQ(isotropic_fit_update(0.7, t, ri, rj, ki, kj, 1.0, 1e-3, 0.05), 1.0);
+  EXPECT_EQ(isotropic_fit_momentum(0), 0.0);
+  EXPECT_GT(isotropic_fit_momentum(10), isotropic_fit_momentum(9));
+  EXPECT_LT(isotropic_fit_momentum(1000), 1.0);
+}
+
+// In the bulk of the lattice every point is alike (R_i = R_j): the sweeps must make the cubic
+// lattice sum of gauss 3 isotropic (it is 2.4% off along the body diagonal) with positive factors.
+TEST(IsotropicCorrection, BulkLatticeBecomesIsotropic)
+{
+  const double youngs = 1.0, spacing = 1.0, horizon = 3.0;
+  const double c = micro_modulus_3d(youngs, horizon);
+  const std::vector<LatticePartner> family = lattice_partners(horizon, spacing, 3, 3);
+  const size_t nb = family.size();
+  std::vector<double> a(nb), f(nb, 1.0), y(nb, 1.0), next(nb);
+  std::vector<std::vector<double>> t(nb, std::vector<double>(QUARTIC_COMPONENTS));
+  double target[QUARTIC_COMPONENTS], k[QUARTIC_COMPONENTS] = {}, r[QUARTIC_COMPONENTS];
+  isotropic_bond_stiffness(youngs, target);
+  for (size_t b = 0; b < nb; b++) {
+    a[b] = 0.5 * c * family[b].distance * spacing * spacing * spacing * family[b].weight;
+    quartic_monomials(family[b].xi, t[b].data());
+    for (int m = 0; m < QUARTIC_COMPONENTS; m++) k[m] += a[b] * t[b][m];
+  }
+  auto residual = [&](const std::vector<double> &factor, double *out) {
+    for (int m = 0; m < QUARTIC_COMPONENTS; m++) out[m] = -target[m];
+    for (size_t b = 0; b < nb; b++)
+      for (int m = 0; m < QUARTIC_COMPONENTS; m++) out[m] += a[b] * factor[b] * t[b][m];
+  };
+  residual(f, r);
+  const double initial = std::sqrt(quartic_inner(r, r) / quartic_inner(target, target));
+  for (int sweep = 0; sweep < 200; sweep++) {
+    residual(y, r);
+    for (size_t b = 0; b < nb; b++)
+      next[b] = isotropic_fit_update(a[b], t[b].data(), r, r, k, k, y[b], 1e-3, 0.05);
+    const double beta = isotropic_fit_momentum(sweep);
+    for (size_t b = 0; b < nb; b++) {
+      y[b] = next[b] + beta * (next[b] - f[b]);
+      f[b] = next[b];
+    }
+  }
+  residual(f, r);
+  const double final_error = std::sqrt(quartic_inner(r, r) / quartic_inner(target, target));
+  std::printf("bulk gauss 3 lattice: |D - C|/|C| %.2e -> %.2e\n", initial, final_error);
+  EXPECT_GT(initial, 1e-2);
+  EXPECT_LT(final_error, 1e-4);
+  for (size_t b = 0; b < nb; b++) EXPECT_GE(f[b], 0.05);
+  // the body-diagonal energy is now the classical one
+  const double d[3] = {1.0, 1.0, 1.0};
+  double td[QUARTIC_COMPONENTS], dsum[QUARTIC_COMPONENTS];
+  quartic_monomials(d, td);
+  residual(f, dsum);
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) dsum[m] += target[m];
+  EXPECT_NEAR(0.5 * quartic_inner(dsum, td) / (0.6 * youngs), 1.0, 1e-4);
+}
