@@ -5,7 +5,7 @@ regularisation), at a face, an edge and a corner point of the 12^3 block (m = 3,
 import sys; sys.path.insert(0, __import__('os').path.dirname(__file__))
 from proto_iso_corr import *
 from scipy.optimize import nnls
-b=Body((12,12,12)); ns=b.nsurf(); dep=b.depth()
+b=Body((13,13,13)); ns=b.nsurf(); dep=b.depth()
 sq=np.sqrt(MULT)
 d=np.ones(3)/np.sqrt(3); dq=MULT*quartic(d[None])[0]
 for name,pt in (("face",np.nonzero((dep==0)&(ns==1))[0][40]),("edge",np.nonzero(ns==2)[0][5]),("corner",np.nonzero(ns==3)[0][0])):

@@ -218,8 +218,8 @@ def main():
     ap.add_argument("--sweeps", type=int, default=200)
     ap.add_argument("--verbose", action="store_true")
     args = ap.parse_args()
-    block = Body((12, 12, 12))
-    bar = Body((30, 6, 6))
+    block = Body((13, 13, 13))    # the deck's block: region 0..12, 13 sites per side
+    bar = Body((31, 7, 7))    # block(30, 6, 6)
     print(f"block: {block.npt} points, {block.nb} bonds; bar: {bar.npt} points, {bar.nb} bonds")
     report("gauss 3", block, np.ones(block.nb), bar, np.ones(bar.nb))
     report("gauss 3 + energy", block, energy_factors(block), bar, energy_factors(bar))

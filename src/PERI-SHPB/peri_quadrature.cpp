@@ -503,13 +503,26 @@ void quartic_monomials(const double *bond_vector, double *monomials)
 {
   const double length = length3(bond_vector);
   require_positive(length, "bond length");
-  const double n[3] = {bond_vector[0] / length, bond_vector[1] / length, bond_vector[2] / length};
-  for (int m = 0; m < QUARTIC_COMPONENTS; m++) {
-    double value = 1.0;
-    for (int k = 0; k < 3; k++)
-      for (int e = 0; e < QUARTIC_EXPONENTS[m][k]; e++) value *= n[k];
-    monomials[m] = value;
-  }
+  const double nx = bond_vector[0] / length, ny = bond_vector[1] / length,
+               nz = bond_vector[2] / length;
+  // spelled out in the order of QUARTIC_EXPONENTS (this runs for every bond in every sweep of
+  // the isotropic fit); every factor is even in n, so -n gives the same bits
+  const double xx = nx * nx, yy = ny * ny, zz = nz * nz, xy = nx * ny, xz = nx * nz, yz = ny * nz;
+  monomials[0] = xx * xx;
+  monomials[1] = xx * xy;
+  monomials[2] = xx * xz;
+  monomials[3] = xx * yy;
+  monomials[4] = xx * yz;
+  monomials[5] = xx * zz;
+  monomials[6] = yy * xy;
+  monomials[7] = yy * xz;
+  monomials[8] = zz * xy;
+  monomials[9] = zz * xz;
+  monomials[10] = yy * yy;
+  monomials[11] = yy * yz;
+  monomials[12] = yy * zz;
+  monomials[13] = zz * yz;
+  monomials[14] = zz * zz;
 }
 
 double quartic_inner(const double *a, const double *b)

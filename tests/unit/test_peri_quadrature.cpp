@@ -753,3 +753,19 @@ TEST(IsotropicCorrection, BulkLatticeBecomesIsotropic)
   for (int m = 0; m < QUARTIC_COMPONENTS; m++) dsum[m] += target[m];
   EXPECT_NEAR(0.5 * quartic_inner(dsum, td) / (0.6 * youngs), 1.0, 1e-4);
 }
+
+TEST(IsotropicCorrection, MonomialsFollowTheirExponents)
+{
+  // component m is n_x^p n_y^q n_z^r in the documented order (p descending, then q)
+  const double v[3] = {0.3, -1.1, 0.6};
+  const double len = norm3(v);
+  const double n[3] = {v[0] / len, v[1] / len, v[2] / len};
+  double t[QUARTIC_COMPONENTS];
+  quartic_monomials(v, t);
+  int m = 0;
+  for (int p = 4; p >= 0; p--)
+    for (int q = 4 - p; q >= 0; q--, m++)
+      EXPECT_NEAR(t[m], std::pow(n[0], p) * std::pow(n[1], q) * std::pow(n[2], 4 - p - q), 1e-15)
+          << p << q;
+  EXPECT_EQ(m, QUARTIC_COMPONENTS);
+}
