@@ -416,8 +416,7 @@ void FixPeriDG::isotropic_correction(int *ilist, int inum)
   for (int i = 0; i < nlocal; i++) first_slot[i + 1] += first_slot[i];
   const int nslot = first_slot[nlocal];
   std::vector<int> other(nslot);
-  std::vector<double> bond_weight(nslot), iterate(nslot, 1.0), previous(nslot, 1.0),
-      next(nslot, 1.0);
+  std::vector<double> bond_weight(nslot), iterate(nslot, 1.0), previous(nslot, 1.0);
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     for (int jj = 0; jj < npartner[i]; jj++) {
@@ -460,23 +459,35 @@ void FixPeriDG::isotropic_correction(int *ilist, int inum)
   for (int i = 0; i < nall; i++)
     for (int d = 0; d < NQ; d++) curvature[i][d] = fit_tensor[i][d];
 
+  // residuals of the start (every factor 1); each sweep then updates all bonds from them and
+  // accumulates the tensors of the new iterate in the same pass (one monomial evaluation per
+  // bond and sweep), and forwards the new residuals to the ghosts
+  std::vector<double> accum((size_t) nlocal * NQ);
+  point_tensors(iterate, true);
+  comm->forward_comm(this);
   double t[NQ];
   for (int sweep = 0; sweep < ISO_SWEEPS; sweep++) {
-    point_tensors(iterate, true);
-    comm->forward_comm(this);
     const double beta = PeriShpb::isotropic_fit_momentum(sweep);
-    for (int i = 0; i < nlocal; i++)
+    for (int i = 0; i < nlocal; i++) {
+      double *sum = &accum[(size_t) i * NQ];
+      for (int d = 0; d < NQ; d++) sum[d] = 0.0;
       for (int s = first_slot[i]; s < first_slot[i + 1]; s++) {
         const int j = other[s];
         monomials(i, j, t);
-        next[s] = PeriShpb::isotropic_fit_update(bond_weight[s], t, fit_tensor[i], fit_tensor[j],
-                                                 curvature[i], curvature[j], iterate[s], ISO_ALPHA,
-                                                 ISO_MIN_FACTOR);
+        const double next = PeriShpb::isotropic_fit_update(
+            bond_weight[s], t, fit_tensor[i], fit_tensor[j], curvature[i], curvature[j], iterate[s],
+            ISO_ALPHA, ISO_MIN_FACTOR);
+        iterate[s] = next + beta * (next - previous[s]);
+        previous[s] = next;
+        for (int d = 0; d < NQ; d++) sum[d] += bond_weight[s] * iterate[s] * t[d];
       }
-    for (int s = 0; s < nslot; s++) {
-      iterate[s] = next[s] + beta * (next[s] - previous[s]);
-      previous[s] = next[s];
     }
+    for (int i = 0; i < nlocal; i++) {
+      const double c = cmod[type[i]][type[i]], delta = horizon[type[i]][type[i]];
+      PeriShpb::isotropic_bond_stiffness(c * PeriShpb::PI * pow(delta, 4) / 12.0, target.data());
+      for (int d = 0; d < NQ; d++) fit_tensor[i][d] = accum[(size_t) i * NQ + d] - target[d];
+    }
+    comm->forward_comm(this);
   }
   memory->destroy(curvature);
   memory->destroy(fit_tensor);
