@@ -18,8 +18,10 @@ bond's two end points: deterministic, rank-independent with one forward communic
 values per point and sweep.
 
 Usage: bench/proto_iso_corr.py [--alpha A] [--fmin F] [--sweeps N]
-Prints the errors under the body-diagonal uniaxial strain (12^3 block, m = 3, gauss 3), the bar
-modulus (30 x 6 x 6 bar under the uniaxial-stress field) and the distribution of f.
+Prints the errors under the body-diagonal uniaxial strain (the 12^3 block of
+test_dg_quadrature.py: 13^3 sites, m = 3, gauss 3), the bar modulus (its 30 x 6 x 6 bar, 31 x 7 x 7
+sites, under the uniaxial-stress field) and the distribution of f. fix peri/dg correction
+isotropic implements the alpha = 1e-3, f_min = 0.05, 200-sweep case (same figures).
 """
 
 import argparse

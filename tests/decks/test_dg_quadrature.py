@@ -9,14 +9,17 @@ Measured (12^3 block, m = 3, uniaxial strain along the body diagonal), max |W_PD
     gauss 3                          2.4%               72%       85%
     gauss 3 + correction energy      1.5%               38%       62%
     reference + correction energy    0.75%              38%       62%
+    gauss 3 + correction isotropic   0.006%             0.20%     25.8% (corners 51%)
     (reference alone: 1.5% interior; at the block centre, reference + correction: 0.4%)
 
-Neither of the issue's targets (0.5% interior, 2% surface) is met yet at m = 3. Inside, what
+With correction energy neither of the issue's targets (0.5% interior, 2% surface) is met at
+m = 3; correction isotropic meets the interior and face targets, not the edge one (which no fit
+with positive bond moduli can: see test_energy_density_isotropic_correction). Inside, what
 is left is the anisotropy of the lattice sum along the diagonal. At the surface, the
 Madenci-Oterkus factors are fitted to uniaxial strains along the axes, and the ellipsoidal
 combination (and the averaging of g over a bond's two ends, which also stiffens bonds of
 points just inside) does not carry that to a diagonal strain. This test holds what is
-achieved; the targets stay open in issue 4.
+achieved.
 """
 
 import numpy as np
