@@ -22,6 +22,10 @@ MODES = {
     "local-gauss-corr": ("peri/pmb/rate rate local 2e-8",
                          f"* * youngs {YOUNGS} horizon ${{delta}} gc power 43.80 1000.0 0.5",
                          "quadrature gauss 2 correction energy"),
+    # per-bond factors of the isotropic fit come back with the family (forces compare them)
+    "local-gauss-iso": ("peri/pmb/rate rate local 2e-8",
+                        f"* * youngs {YOUNGS} horizon ${{delta}} gc power 43.80 1000.0 0.5",
+                        "quadrature gauss 2 correction isotropic"),
 }
 
 OUTPUT = """
@@ -91,7 +95,7 @@ def test_restart_continues_identically(tmp_path, mode):
     (_, a), = read_dump(tmp_path / "straight" / "final.dump")
     (_, b), = read_dump(tmp_path / "resumed" / "final.dump")
     assert np.array_equal(a["id"], b["id"])
-    if fixargs:    # the correction factors are in play (not all 1) and come back as written
+    if fixargs and "energy" in fixargs[0]:    # the factors are in play and come back as written
         assert a["f_PD[6]"].max() > 1.3
     for col in ("x", "vx", "fx", "fy", "f_PD[1]", "f_PD[2]", "f_PD[3]", "f_PD[5]", "f_PD[6]",
                 "f_PD[7]", "f_PD[8]"):
