@@ -95,7 +95,8 @@ def test_energy_density_with_and_without_correction(tmp_path):
     assert d["f_PD[6]"].max() > 1.3
 
 
-@pytest.mark.parametrize("fixargs,tol", [("quadrature gauss 3 correction energy", 0.01)])
+@pytest.mark.parametrize("fixargs,tol", [("quadrature gauss 3 correction energy", 0.01),
+                                         ("quadrature gauss 3 correction isotropic", 0.01)])
 def test_wave_speed_with_quadrature(tmp_path, fixargs, tol):
     """The standing wave of test_wave_speed, now with partial volumes and the correction:
     within 1% of the classical longitudinal speed at m = 3 (2.7% off without them)."""
