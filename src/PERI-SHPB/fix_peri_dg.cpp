@@ -398,8 +398,6 @@ static constexpr double ISO_ALPHA = 1e-3;
 
 void FixPeriDG::isotropic_correction(int *ilist, int inum)
 {
-  if (domain->dimension != 3)
-    error->all(FLERR, "Fix peri/dg correction isotropic is available in 3d only");
   constexpr int NQ = PeriShpb::QUARTIC_COMPONENTS;
   int dim;
   auto cmod = (double **) force->pair->extract("micro_modulus", dim);
@@ -427,6 +425,17 @@ void FixPeriDG::isotropic_correction(int *ilist, int inum)
       bond_weight[s] = 0.5 * cmod[type[i]][type[j]] * r0[i][jj] * vfrac[j] * weight[i][jj];
     }
   }
+  // the isotropic stiffness of point i, from the Young's modulus its micro-modulus stands for
+  // (the inverse of micro_modulus_3d / micro_modulus_2d)
+  const int dimension = domain->dimension;
+  auto thickness = (double *) force->pair->extract("thickness", dim);
+  const double sheet = (thickness && *thickness > 0.0) ? *thickness : 1.0;
+  auto stiffness = [&](int i, double *out) {
+    const double c = cmod[type[i]][type[i]], delta = horizon[type[i]][type[i]];
+    const double youngs = dimension == 3 ? c * PeriShpb::PI * pow(delta, 4) / 12.0
+                                         : c * PeriShpb::PI * sheet * pow(delta, 3) / 9.0;
+    PeriShpb::isotropic_bond_stiffness(youngs, out, dimension);
+  };
   auto monomials = [&](int i, int j, double *t) {
     const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
     PeriShpb::quartic_monomials(xi, t);
@@ -443,9 +452,7 @@ void FixPeriDG::isotropic_correction(int *ilist, int inum)
         for (int d = 0; d < NQ; d++) out[d] += bond_weight[s] * factor[s] * t[d];
       }
       if (subtract) {
-        // Young's modulus the micro-modulus stands for (the inverse of micro_modulus_3d)
-        const double c = cmod[type[i]][type[i]], delta = horizon[type[i]][type[i]];
-        PeriShpb::isotropic_bond_stiffness(c * PeriShpb::PI * pow(delta, 4) / 12.0, target.data());
+        stiffness(i, target.data());
         for (int d = 0; d < NQ; d++) out[d] -= target[d];
       }
     }
@@ -483,8 +490,7 @@ void FixPeriDG::isotropic_correction(int *ilist, int inum)
       }
     }
     for (int i = 0; i < nlocal; i++) {
-      const double c = cmod[type[i]][type[i]], delta = horizon[type[i]][type[i]];
-      PeriShpb::isotropic_bond_stiffness(c * PeriShpb::PI * pow(delta, 4) / 12.0, target.data());
+      stiffness(i, target.data());
       for (int d = 0; d < NQ; d++) fit_tensor[i][d] = accum[(size_t) i * NQ + d] - target[d];
     }
     comm->forward_comm(this);
@@ -493,13 +499,21 @@ void FixPeriDG::isotropic_correction(int *ilist, int inum)
   memory->destroy(fit_tensor);
   fit_tensor = nullptr;
 
+  // per-point output: the mean factor of the point's bonds, weighted as a uniform stretch
+  // weights their energy (|xi| V w), the same in the three columns
   double mymin = 1.0, mymax = 1.0, allmin, allmax;
-  for (int i = 0; i < nlocal; i++)
+  for (int i = 0; i < nlocal; i++) {
+    double stiffened = 0.0, plain = 0.0;
     for (int s = first_slot[i]; s < first_slot[i + 1]; s++) {
       modulus_factor[i][s - first_slot[i]] = previous[s];
       mymin = MIN(mymin, previous[s]);
       mymax = MAX(mymax, previous[s]);
+      stiffened += previous[s] * bond_weight[s];
+      plain += bond_weight[s];
     }
+    const double mean = plain > 0.0 ? stiffened / plain : 1.0;
+    point_factor[i][0] = point_factor[i][1] = point_factor[i][2] = mean;
+  }
   MPI_Allreduce(&mymin, &allmin, 1, MPI_DOUBLE, MPI_MIN, world);
   MPI_Allreduce(&mymax, &allmax, 1, MPI_DOUBLE, MPI_MAX, world);
   if (comm->me == 0)

@@ -532,11 +532,18 @@ double quartic_inner(const double *a, const double *b)
   return sum;
 }
 
-void isotropic_bond_stiffness(double youngs, double *components)
+void isotropic_bond_stiffness(double youngs, double *components, int dimension)
 {
-  const double lame = 0.4 * youngs;
+  require_dimension(dimension);
+  // 3d: nu = 1/4, lambda = mu = 0.4 E; 2d plane stress, nu = 1/3: the in-plane stiffness
+  // C_xxxx = E/(1 - nu^2) = 9E/8, C_xxyy = C_xyxy = 3E/8, i.e. the same form with 3E/8
+  const double lame = dimension == 3 ? 0.4 * youngs : 0.375 * youngs;
   for (int m = 0; m < QUARTIC_COMPONENTS; m++) {
     const int *e = QUARTIC_EXPONENTS[m];
+    if (dimension == 2 && e[2] > 0) {
+      components[m] = 0.0;    // no bond of a 2d family has a z component
+      continue;
+    }
     const bool axis = e[0] == 4 || e[1] == 4 || e[2] == 4;
     const bool pairs =
         (e[0] == 2 || e[0] == 0) && (e[1] == 2 || e[1] == 0) && (e[2] == 2 || e[2] == 0);

@@ -200,8 +200,10 @@ void quartic_monomials(const double *bond_vector, double *monomials);
 // Frobenius product of two fully symmetric 4th-order tensors given by their 15 components
 double quartic_inner(const double *a, const double *b);
 
-// the isotropic stiffness lambda (d_ab d_cd + d_ac d_bd + d_ad d_bc), lambda = mu = 0.4 E
-void isotropic_bond_stiffness(double youngs, double *components);
+// the isotropic stiffness lambda (d_ab d_cd + d_ac d_bd + d_ad d_bc) bond-based PD stands for:
+// 3d, lambda = mu = 0.4 E (nu = 1/4); 2d plane stress (nu = 1/3), its in-plane components,
+// lambda = 3E/8 (C_xxxx = 9E/8), and 0 for every component with a z index
+void isotropic_bond_stiffness(double youngs, double *components, int dimension = 3);
 
 // One projected, diagonally preconditioned gradient step for a bond's factor:
 //   f' = max(min_factor, f - (<T, R_i + R_j> + alpha a (f - 1)) / (<T, K_i + K_j> + alpha a))

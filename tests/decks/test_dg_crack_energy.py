@@ -10,6 +10,10 @@ Measured (DRIVE 1.15, i.e. stored energy 1.21-1.28 G_c per unit crack area):
     none                              1.067       1.165         1.026
     gauss 3                           1.047       1.142         0.992
     gauss 3 + correction energy       1.038       1.139         0.992
+    gauss 3 + correction isotropic    1.043       1.132         0.992
+
+(with correction isotropic the bond factors vary from bond to bond; the probe is divided by the
+point's mean factor, f_PD[6], so "bonds" is approximate there, "balance" is not)
 
 In 3d the PD-theory lattice value at m = 3 is 1.148 (none), 1.023 (gauss 3), 1.016 (exact
 fractions): see doc/fix_peri_dg.rst. The dissipated energy rises with the drive (crack speed):
@@ -24,7 +28,8 @@ from crack_strip import A0, L, lattice_crack_energy_ratio, rule_of, run_crack
 M = 3.0001
 
 
-@pytest.mark.parametrize("fixargs", ["quadrature none", "quadrature gauss 3 correction energy"])
+@pytest.mark.parametrize("fixargs", ["quadrature none", "quadrature gauss 3 correction energy",
+                                     "quadrature gauss 3 correction isotropic"])
 def test_crack_dissipates_gc_per_unit_area(tmp_path, fixargs):
     r = run_crack(tmp_path, M, fixargs)
     lattice = lattice_crack_energy_ratio(M, rule_of(fixargs))

@@ -230,3 +230,57 @@ run             0
     e_eff = 2 * res.thermo()["c_pesum"][-1] / natoms / eps**2 / YOUNGS
     print(f"isotropic: E_eff/E = {e_eff:.4f}")
     assert abs(e_eff - 1) < 0.02
+
+
+ENERGY_2D = """
+units           si
+dimension       2
+boundary        s s p
+atom_style      peri
+atom_modify     map array
+lattice         sq {dx!r}
+region          box block 0 {n} 0 {n} -0.5 0.5
+create_box      1 box
+create_atoms    1 box
+set             group all density {rho}
+set             group all volume {vol!r}
+pair_style      peri/pmb/rate thickness {b!r}
+pair_coeff      * * youngs {E} horizon {delta!r} gc constant 1e12
+neighbor        {skin!r} bin
+fix             PD all peri/dg {fixargs}
+compute         pe all pe/atom
+run             0
+variable        c equal {centre!r}
+variable        s atom {eps!r}*((x-v_c)+(y-v_c))/2.0
+displace_atoms  all move v_s v_s 0 units box
+dump            d all custom 1 energy.dump id x y z c_pe f_PD[6]
+dump_modify     d format float %.15g
+run             0
+"""
+
+
+@pytest.mark.parametrize("fixargs,bounds", [
+    # measured: interior 1.51%, sides 40.7%, corners 75.0%
+    ("quadrature gauss 3 correction energy", (0.02, 0.45, 0.80)),
+    # measured: interior 0.001%, sides 0.025%, corners 57.3% (a quarter plane: out of reach)
+    ("quadrature gauss 3 correction isotropic", (0.001, 0.005, 0.60)),
+])
+def test_energy_density_2d_diagonal_strain(tmp_path, fixargs, bounds):
+    """2d plane stress (16 x 16 block, m = 3, sheet 1e-4): in-plane uniaxial strain along the
+    diagonal, W_cl = (9/16) E eps^2; max |W_PD/W_cl - 1| at interior points (5 or more spacings
+    deep), side points and corners."""
+    n, b = 16, 1e-4
+    deck = ENERGY_2D.format(dx=DX, n=n, rho=RHO, vol=DX * DX * b, b=b, E=YOUNGS, delta=3.0 * DX,
+                            skin=0.2 * DX, fixargs=fixargs, centre=n / 2 * DX, eps=EPS)
+    run_ok(deck, tmp_path)
+    (_, d), = read_dump(tmp_path / "energy.dump")
+    err = d["c_pe"] / (9 / 16 * YOUNGS * EPS**2) - 1
+    pos = np.rint(np.stack([d["x"], d["y"]]) / DX)
+    lo, hi = pos.min(axis=1, keepdims=True), pos.max(axis=1, keepdims=True)
+    depth = np.min(np.concatenate([pos - lo, hi - pos]), axis=0)
+    nsides = np.sum((pos == lo) | (pos == hi), axis=0)
+    got = [np.max(np.abs(err[m])) for m in (depth >= 5, (depth == 0) & (nsides == 1),
+                                            nsides == 2)]
+    print(f"{fixargs}: interior {got[0]:.3%}, sides {got[1]:.3%}, corners {got[2]:.3%}")
+    for value, bound in zip(got, bounds):
+        assert value < bound

@@ -130,25 +130,3 @@ def test_good_input_runs(tmp_path):
     res = run(SETUP.format(**fields), tmp_path)
     assert res.returncode == 0 and res.error is None, res.error
 
-
-def test_isotropic_correction_in_2d_gives_clear_error(tmp_path):
-    deck = """
-units           si
-dimension       2
-boundary        s s p
-atom_style      peri
-atom_modify     map array
-lattice         sq 1e-4
-region          box block 0 8 0 8 -0.5 0.5
-create_box      1 box
-create_atoms    1 box
-set             group all density 4750
-set             group all volume 1e-12
-pair_style      peri/pmb/rate thickness 1e-4
-pair_coeff      * * youngs 500e9 horizon 3.0001e-4 gc constant 40
-fix             PD all peri/dg quadrature gauss 3 correction isotropic
-run             0
-"""
-    res = run(deck, tmp_path)
-    assert res.returncode > 0 and res.error is not None
-    assert "correction isotropic is available in 3d only" in res.error, res.error

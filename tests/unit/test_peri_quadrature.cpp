@@ -680,6 +680,24 @@ TEST(IsotropicCorrection, IsotropicStiffnessGivesClassicalEnergy)
   }
 }
 
+TEST(IsotropicCorrection, PlaneStressStiffnessGivesClassicalEnergy)
+{
+  // 2d: in-plane uniaxial strain along d stores (9/16) E eps^2 whatever d
+  const double youngs = 3.0;
+  double c[QUARTIC_COMPONENTS];
+  isotropic_bond_stiffness(youngs, c, 2);
+  for (const auto &d : sample_offsets(1.0, 2)) {
+    if (norm3(d.data()) == 0.0) continue;
+    double t[QUARTIC_COMPONENTS];
+    quartic_monomials(d.data(), t);
+    double strain[9];
+    uniaxial_strain_tensor(d.data(), 1.0, strain);
+    EXPECT_NEAR(0.5 * quartic_inner(c, t), classical_strain_energy_density(youngs, strain, 2),
+                1e-13);
+  }
+  EXPECT_THROW(isotropic_bond_stiffness(youngs, c, 1), std::invalid_argument);
+}
+
 TEST(IsotropicCorrection, UpdateIsSymmetricAndBounded)
 {
   const double v[3] = {1.0, 2.0, 2.0};
