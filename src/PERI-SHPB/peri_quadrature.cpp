@@ -488,4 +488,93 @@ double lattice_bulk_micro_modulus(double youngs, double horizon, double spacing,
   return classical_strain_energy_density(youngs, strain, dimension) / unit_energy;
 }
 
+/* ---------------------------------------------------------------------- */
+
+namespace {
+  // exponents (p, q, r) of the 15 quartic monomials and their multiplicities 4!/(p! q! r!)
+  const int QUARTIC_EXPONENTS[QUARTIC_COMPONENTS][3] = {
+      {4, 0, 0}, {3, 1, 0}, {3, 0, 1}, {2, 2, 0}, {2, 1, 1}, {2, 0, 2}, {1, 3, 0}, {1, 2, 1},
+      {1, 1, 2}, {1, 0, 3}, {0, 4, 0}, {0, 3, 1}, {0, 2, 2}, {0, 1, 3}, {0, 0, 4}};
+  const double QUARTIC_MULTIPLICITY[QUARTIC_COMPONENTS] = {1,  4, 4, 6, 12, 6, 4, 12,
+                                                           12, 4, 1, 4, 6,  4, 1};
+}    // namespace
+
+void quartic_monomials(const double *bond_vector, double *monomials)
+{
+  const double length = length3(bond_vector);
+  require_positive(length, "bond length");
+  const double nx = bond_vector[0] / length, ny = bond_vector[1] / length,
+               nz = bond_vector[2] / length;
+  // spelled out in the order of QUARTIC_EXPONENTS (this runs for every bond in every sweep of
+  // the isotropic fit); every factor is even in n, so -n gives the same bits
+  const double xx = nx * nx, yy = ny * ny, zz = nz * nz, xy = nx * ny, xz = nx * nz, yz = ny * nz;
+  monomials[0] = xx * xx;
+  monomials[1] = xx * xy;
+  monomials[2] = xx * xz;
+  monomials[3] = xx * yy;
+  monomials[4] = xx * yz;
+  monomials[5] = xx * zz;
+  monomials[6] = yy * xy;
+  monomials[7] = yy * xz;
+  monomials[8] = zz * xy;
+  monomials[9] = zz * xz;
+  monomials[10] = yy * yy;
+  monomials[11] = yy * yz;
+  monomials[12] = yy * zz;
+  monomials[13] = zz * yz;
+  monomials[14] = zz * zz;
+}
+
+double quartic_inner(const double *a, const double *b)
+{
+  double sum = 0.0;
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) sum += QUARTIC_MULTIPLICITY[m] * a[m] * b[m];
+  return sum;
+}
+
+void isotropic_bond_stiffness(double youngs, double *components, int dimension)
+{
+  require_dimension(dimension);
+  // 3d: nu = 1/4, lambda = mu = 0.4 E; 2d plane stress, nu = 1/3: the in-plane stiffness
+  // C_xxxx = E/(1 - nu^2) = 9E/8, C_xxyy = C_xyxy = 3E/8, i.e. the same form with 3E/8
+  const double lame = dimension == 3 ? 0.4 * youngs : 0.375 * youngs;
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) {
+    const int *e = QUARTIC_EXPONENTS[m];
+    if (dimension == 2 && e[2] > 0) {
+      components[m] = 0.0;    // no bond of a 2d family has a z component
+      continue;
+    }
+    const bool axis = e[0] == 4 || e[1] == 4 || e[2] == 4;
+    const bool pairs =
+        (e[0] == 2 || e[0] == 0) && (e[1] == 2 || e[1] == 0) && (e[2] == 2 || e[2] == 0);
+    // xxxx: three pairings, each d_xx d_xx; xxyy: one (d_xx d_yy); anything odd: none
+    components[m] = axis ? 3.0 * lame : (pairs ? lame : 0.0);
+  }
+}
+
+double isotropic_fit_update(double bond_weight, const double *monomials, const double *residual_i,
+                            const double *residual_j, const double *curvature_i,
+                            const double *curvature_j, double factor, double alpha,
+                            double min_factor)
+{
+  double gradient = 0.0, curvature = 0.0;
+  for (int m = 0; m < QUARTIC_COMPONENTS; m++) {
+    const double weight = QUARTIC_MULTIPLICITY[m] * monomials[m];
+    gradient += weight * (residual_i[m] + residual_j[m]);
+    curvature += weight * (curvature_i[m] + curvature_j[m]);
+  }
+  gradient += alpha * bond_weight * (factor - 1.0);
+  curvature += alpha * bond_weight;
+  if (!(curvature > 0.0)) return factor;
+  return std::max(min_factor, factor - gradient / curvature);
+}
+
+double isotropic_fit_momentum(int sweep)
+{
+  double t = 1.0;
+  for (int k = 0; k < sweep; k++) t = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * t * t));
+  const double next = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * t * t));
+  return (t - 1.0) / next;
+}
+
 }    // namespace PeriShpb

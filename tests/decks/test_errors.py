@@ -101,6 +101,11 @@ CASES = {
                                        pair_coeff="pair_coeff * * 1e22 3e-4 0.0005 0.25",
                                        extra="fix PD all peri/dg quadrature lammps correction energy"),
                                   "not available with pair_style peri/pmb/rate compat"),
+    "isotropic correction in compat mode": (
+        dict(pair_style="pair_style peri/pmb/rate compat",
+             pair_coeff="pair_coeff * * 1e22 3e-4 0.0005 0.25",
+             extra="fix PD all peri/dg quadrature lammps correction isotropic"),
+        "correction isotropic is not available with pair_style peri/pmb/rate compat"),
     "fix on a subgroup": (dict(extra="group half id < 50\nfix PD half peri/dg"),
                           "must be defined for group all"),
 }
@@ -124,3 +129,4 @@ def test_good_input_runs(tmp_path):
                   extra="")
     res = run(SETUP.format(**fields), tmp_path)
     assert res.returncode == 0 and res.error is None, res.error
+
