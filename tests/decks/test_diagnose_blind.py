@@ -26,7 +26,7 @@ CASES = {
     "rate_gc_power": (13, [(0.6, 1.4)]),
     "specimen_modulus": (14, [(300.0, 400.0), (650.0, 850.0)]),
     "contact_compliance": (15, [(5.0, 20.0)]),
-    "bar_dispersion": (16, [(12.0, 30.0)]),
+    "bar_dispersion": (16, [(16.0, 30.0)]),
 }
 
 
