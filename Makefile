@@ -22,6 +22,7 @@ test: setup
 bench: setup
 	@$(PYTHON) bench/bench_compat.py
 	@$(PYTHON) bench/bench_block.py
+	@$(PYTHON) bench/bench_diagnose.py
 
 format:
 	@clang-format -i src/PERI-SHPB/*.cpp src/PERI-SHPB/*.h tests/unit/*.cpp
