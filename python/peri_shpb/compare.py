@@ -29,6 +29,7 @@ from .reduce import ReductionOptions, reduce_test
 from .simulate import simulate, simulate_measured, spacing
 
 BASELINE_MATERIAL = "ZrB2-SiC-static"
+PLOT_LOCK = threading.Lock()
 
 
 def relative_differences(measured: dict, simulated: dict) -> dict:
@@ -124,7 +125,8 @@ def compare(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
             row = {"test": name, "kind": kind, "measured": comparison["features"]["measured"],
                    "simulated": comparison["features"]["simulated"],
                    "residuals": comparison["residuals"]}
-            plot_test(out / "figures" / f"{name}.png", name, what.path, out / name)
+            with PLOT_LOCK:        # matplotlib (its mathtext parser) is not thread-safe
+                plot_test(out / "figures" / f"{name}.png", name, what.path, out / name)
         else:
             k, rate, peak = what
             name = f"summary_{k + 1}"
