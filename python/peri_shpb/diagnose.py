@@ -121,8 +121,11 @@ ELASTIC_BRANCH = (0.1, 0.6)
 def feature_vector(reduction, span_s: float) -> np.ndarray:
     values = features(reduction, *ELASTIC_BRANCH)
     branch = loading_branch(reduction, *ELASTIC_BRANCH)
-    values["strain_rate_per_s"] = slope(reduction.time_s[branch],
-                                        reduction.specimen_strain[branch])
+    strain, stress = reduction.specimen_strain[branch], reduction.stress_MPa[branch]
+    values["strain_rate_per_s"] = slope(reduction.time_s[branch], strain)
+    # strain regressed on stress, then inverted: after the 1 us filter the gauge's noise is
+    # mostly in the strain, and regressing stress on a noisy strain biases the slope to zero
+    values["stress_strain_slope_GPa"] = 1.0 / slope(stress, strain) / 1e3
     return np.concatenate([[values[k] for k in FEATURES], wave_bins(reduction, span_s)])
 
 

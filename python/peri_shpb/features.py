@@ -5,10 +5,9 @@ on (doc/peri_shpb_simulate.rst; the diagnosis of issue 6 is to fit effects to th
 - strain_rate_per_s: as reduced (loading branch of the centre gauge);
 - loading_rate_MPa_per_us: least-squares slope of the splitting stress against time on the
   loading branch (between `lo` and `hi` of the peak stress, before the peak);
-- stress_strain_slope_GPa: the slope of the splitting stress against the centre gauge strain
-  on the same branch (the inverse of the least-squares slope of strain against stress, as the
-  noise is in the strain): the disc's apparent modulus, which follows the specimen's Young's
-  modulus and not its toughness;
+- stress_strain_slope_GPa: least-squares slope of the splitting stress against the centre
+  gauge strain on the same branch: the disc's apparent modulus, which follows the specimen's
+  Young's modulus and not its toughness;
 - equilibrium_ratio_at_peak: P1/P2 at the peak.
 """
 
@@ -49,8 +48,6 @@ def features(reduction: Reduction, lo: float = 0.1, hi: float = 0.9) -> dict:
         "time_to_peak_s": float(reduction.time_to_peak_s),
         "strain_rate_per_s": float(reduction.strain_rate_per_s),
         "loading_rate_MPa_per_us": slope(t_us, stress),
-        # strain regressed on stress, then inverted: the gauge's noise is in the strain, and
-        # regressing stress on a noisy strain would bias the slope towards zero
-        "stress_strain_slope_GPa": 1.0 / slope(stress, reduction.specimen_strain[branch]) / 1e3,
+        "stress_strain_slope_GPa": slope(reduction.specimen_strain[branch], stress) / 1e3,
         "equilibrium_ratio_at_peak": float(reduction.equilibrium_ratio_at_peak),
     }

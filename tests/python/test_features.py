@@ -13,14 +13,13 @@ from peri_shpb.reduce import reduce_test
 
 
 def expected_loading_slopes(peak_MPa, time_to_peak_s, rate):
-    """Least-squares slopes of sigma = peak sin(pi t / (2 tp)) on 10-90% of the peak: of the
-    stress against time, and (inverted) of the strain against the stress."""
+    """Least-squares slopes of sigma = peak sin(pi t / (2 tp)) on 10-90% of the peak."""
     t0 = 2 * time_to_peak_s / math.pi * math.asin(0.1)
     t1 = 2 * time_to_peak_s / math.pi * math.asin(0.9)
     t = np.linspace(t0, t1, 20001)
     stress = peak_MPa * np.sin(0.5 * math.pi * t / time_to_peak_s)
     per_us = np.polyfit(t * 1e6, stress, 1)[0]
-    return per_us, 1.0 / np.polyfit(stress, rate * t, 1)[0] / 1e3
+    return per_us, np.polyfit(rate * t, stress, 1)[0] / 1e3
 
 
 @pytest.mark.parametrize("peak, tp, rate", [(400.0, 30e-6, 50.0), (230.0, 60e-6, 13.48)])
