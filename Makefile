@@ -13,7 +13,7 @@ setup:
 	@bash tools/setup.sh
 
 run: setup
-	@bin/peri-shpb study --out out/study
+	@bin/peri-shpb study --out out/study --diagnose quick
 	@echo "report: out/study/report.md"
 
 test: setup
