@@ -315,10 +315,19 @@ def start_value(name: str, tests: list, baseline: np.ndarray) -> float:
     return 19.0
 
 
+def safe_start(candidate: Candidate, value: float) -> float:
+    """A start inside the bounds: a guess from noisy features can be negative or NaN (a
+    weak disc's apparent modulus rests on a few samples); then the middle of the range."""
+    lo, hi = candidate.bounds
+    if not math.isfinite(value) or (candidate.log and value <= 0):
+        return math.sqrt(lo * hi) if candidate.log else 0.5 * (lo + hi)
+    return float(np.clip(value, lo, hi))
+
+
 def search(candidate: Candidate, tests: list, baseline: np.ndarray, measured, sigma,
            chi2_baseline: np.ndarray, simulator: Simulator, max_evaluations: int,
            report) -> tuple[ExtensionFit, dict]:
-    u0 = candidate.to_u(start_value(candidate.name, tests, baseline))
+    u0 = candidate.to_u(safe_start(candidate, start_value(candidate.name, tests, baseline)))
     evaluated = {}                 # u -> features [test, feature]
     lock = threading.Lock()
 

@@ -108,3 +108,13 @@ def test_the_search_says_why_it_stopped():
     assert minimise(lambda us: list(us), 0.0, 0.3, (-1.0, 1.0), 12, 1e-3)[1] == \
         "the best point is on a bound"
     assert minimise(f, 0.0, 0.3, (-2.0, 2.0), 12, 1e-3, give_up=lambda t: "enough")[1] == "enough"
+
+
+def test_a_start_guess_from_noisy_features_stays_inside_the_bounds():
+    from peri_shpb.diagnose import CANDIDATES, safe_start
+
+    modulus = CANDIDATES["specimen_modulus"]
+    assert safe_start(modulus, -120.0) == pytest.approx(math.sqrt(100.0 * 2000.0))
+    assert safe_start(modulus, float("nan")) == pytest.approx(math.sqrt(100.0 * 2000.0))
+    assert safe_start(modulus, 1e5) == 2000.0 and safe_start(modulus, 420.0) == 420.0
+    assert safe_start(CANDIDATES["rate_gc_power"], -1.0) == 0.05
