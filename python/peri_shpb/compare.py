@@ -23,12 +23,13 @@ import threading
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import numpy as np
+
 from .data import load_test, load_test_set
 from .features import FEATURES
 from .reduce import ReductionOptions, reduce_test
-from .simulate import simulate, simulate_measured, spacing
+from .simulate import BASELINE_GC, BASELINE_MATERIAL, simulate, simulate_measured, spacing
 
-BASELINE_MATERIAL = "ZrB2-SiC-static"
 PLOT_LOCK = threading.Lock()
 
 
@@ -42,13 +43,19 @@ def relative_differences(measured: dict, simulated: dict) -> dict:
     return out
 
 
-def summarise(rows: list, key: str) -> dict | None:
-    values = [abs(r["differences"][key]) for r in rows if r["differences"].get(key) is not None]
-    if not values:
+def max_rms_percent(relative) -> dict | None:
+    """Max and RMS of relative errors (fractions), in percent; None for no values."""
+    values = np.abs(np.asarray(relative, dtype=float))
+    if not values.size:
         return None
-    return {"max_percent": 100 * max(values),
-            "rms_percent": 100 * math.sqrt(sum(v * v for v in values) / len(values)),
-            "tests": len(values)}
+    return {"max_percent": 100 * float(values.max()),
+            "rms_percent": 100 * math.sqrt(float(np.mean(values ** 2)))}
+
+
+def summarise(rows: list, key: str) -> dict | None:
+    values = [r["differences"][key] for r in rows if r["differences"].get(key) is not None]
+    entry = max_rms_percent(values)
+    return None if entry is None else {**entry, "tests": len(values)}
 
 
 def plot_test(path: Path, name: str, measured_dir: Path, simulated_dir: Path):
@@ -153,7 +160,7 @@ def compare(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
               f"{resolution}; output in {out}", flush=True)
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         rows = list(pool.map(one, work))
-    report = {"baseline": {"material": BASELINE_MATERIAL, "gc_J_m2": 43.80,
+    report = {"baseline": {"material": BASELINE_MATERIAL, "gc_J_m2": BASELINE_GC,
                            "specimen_modulus_GPa": 500.0, "contact": "fix shpb/bar default",
                            "bar_dispersion": False},
               "resolution": resolution, "tests": rows,

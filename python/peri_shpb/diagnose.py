@@ -32,16 +32,16 @@ from pathlib import Path
 
 import numpy as np
 
+from .compare import max_rms_percent
 from .data import load_test, load_test_set
 from .errors import PeriShpbError, ReductionError
 from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
 from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, fit_extension, minimise,
                         misfit, relative_scatter_about_line, select_cause)
-from .simulate import EFFECTS, simulate, simulate_measured, spacing
+from .simulate import (BASELINE_GC, BASELINE_MATERIAL, EFFECTS, simulate, simulate_measured,
+                       spacing)
 
-BASELINE_MATERIAL = "ZrB2-SiC-static"
-BASELINE_GC = 43.80
 # every record, measured or simulated, is reduced with the same low-pass filter
 SMOOTHING_S = 1e-6
 WAVE_BINS = 8
@@ -380,8 +380,7 @@ def feature_errors(tests: list, simulated: np.ndarray) -> dict:
                if j < len(t.values) and math.isfinite(t.values[j]) and t.values[j] != 0
                and math.isfinite(simulated[k][j])]
         if rel:
-            out[key] = {"max_percent": 100 * max(rel),
-                        "rms_percent": 100 * math.sqrt(np.mean(np.square(rel)))}
+            out[key] = max_rms_percent(rel)
     for w, wave in enumerate(("reflected_wave", "transmitted_wave")):
         rel = []
         for k, t in enumerate(tests):
@@ -393,8 +392,7 @@ def feature_errors(tests: list, simulated: np.ndarray) -> dict:
             if ok.any():
                 rel.append(math.sqrt(np.mean(diff[ok] ** 2)) / t.incident_peak)
         if rel:
-            out[wave] = {"max_percent": 100 * max(rel),
-                         "rms_percent": 100 * math.sqrt(np.mean(np.square(rel)))}
+            out[wave] = max_rms_percent(rel)
     return out
 
 
@@ -473,7 +471,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
             fits[n], evaluations[n] = f.result()
     simulator.pool.shutdown()
     cause, reason = select_cause(list(fits.values()))
-    result = build_report(tests, baseline, measured, sigma, chi2_base, fits, evaluations, cause,
+    result = build_report(tests, baseline, chi2_base, fits, evaluations, cause,
                           reason, resolution, noise_note, error_before)
     result["wall_s"] = time.time() - t0
     result["runs"] = {"made": simulator.made, "reused": simulator.reused}
@@ -504,13 +502,12 @@ def parameter_entry(candidate: Candidate, fit: ExtensionFit, evaluated: dict) ->
             "search_stopped": fit.stopped, "baseline": candidate.baseline}
 
 
-def build_report(tests, baseline, measured, sigma, chi2_base, fits, evaluations, cause,
+def build_report(tests, baseline, chi2_base, fits, evaluations, cause,
                  reason, resolution, noise_note, error_before) -> dict:
     extensions, parameters, after_by = {}, {}, {}
     for name, fit in fits.items():
         parameters[name] = parameter_entry(CANDIDATES[name], fit, evaluations[name])
-        best_u = min(evaluations[name], key=lambda u: sum(
-            misfit(evaluations[name][u][k], measured[k], sigma[k]) for k in range(len(tests))))
+        best_u = sorted(evaluations[name])[fit.best_run]
         after_by[name] = feature_errors(tests, evaluations[name][best_u])
         extensions[name] = {
             "misfit_baseline": fit.chi2_baseline, "misfit_fitted": fit.chi2_fit,

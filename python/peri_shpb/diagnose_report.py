@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from .features import FEATURES
+from .simulate import BASELINE_GC
 
 FEATURE_LABELS = {"peak_stress_MPa": "peak stress", "time_to_peak_s": "time to peak",
                   "strain_rate_per_s": "strain rate",
@@ -86,7 +87,7 @@ def plot_peaks(path: Path, result: dict, tests, baseline, evaluations, fits):
     ax.plot(rates[order], [baseline[k][0] for k in order], "o--", color="0.5",
             label="baseline")
     for name, ev in evaluations.items():
-        best = min(ev, key=lambda u: fits[name].per_test_chi2[sorted(ev).index(u)].sum())
+        best = sorted(ev)[fits[name].best_run]
         style = "-" if name == result["cause"] else ":"
         ax.plot(rates[order], [ev[best][k][0] for k in order], style, marker=".",
                 label=f"{name} fitted")
@@ -136,8 +137,7 @@ def write_report(out: Path, result: dict, tests, baseline, evaluations, fits):
     cause = result["cause"]
     fitted = None
     if cause != "none":
-        ev = evaluations[cause]
-        fitted = ev[min(ev, key=lambda u: fits[cause].per_test_chi2[sorted(ev).index(u)].sum())]
+        fitted = evaluations[cause][sorted(evaluations[cause])[fits[cause].best_run]]
     wave_figures = []
     for k, t in enumerate(tests):
         if t.kind == "waveforms":
@@ -146,6 +146,12 @@ def write_report(out: Path, result: dict, tests, baseline, evaluations, fits):
                        cause)
             wave_figures.append(name)
     (Path(out) / "report.md").write_text(markdown(result, wave_figures))
+
+
+def inertia_share_sentence(share: float) -> str:
+    return (f"The baseline model (rate-independent G_c = {BASELINE_GC:.2f} J/m^2: inertia alone) "
+            f"reproduces {100 * share:.1f}% of the measured rise of the peak stress with the "
+            f"strain rate.")
 
 
 def _pct(entry, key):
@@ -159,9 +165,7 @@ def markdown(result: dict, wave_figures=()) -> str:
              f"{ev['reason']}.", ""]
     share = result.get("inertia_share_of_rate_effect")
     if share is not None:
-        lines += [f"The baseline model (rate-independent G_c = 43.80 J/m^2: inertia alone) "
-                  f"reproduces {100 * share:.1f}% of the measured rise of the peak stress with "
-                  f"the strain rate.", ""]
+        lines += [inertia_share_sentence(share), ""]
     lines += ["## Errors before and after", "",
               "| feature | baseline max | baseline RMS | after max | after RMS |",
               "|---|---|---|---|---|"]

@@ -19,7 +19,7 @@ import numpy as np
 from .data import load_test, write_test
 from .errors import PeriShpbError
 from .reduce import reduce_test
-from .simulate import RESOLUTIONS, run_once, simulate, spacing
+from .simulate import BASELINE_MATERIAL, RESOLUTIONS, run_once, simulate, spacing
 
 
 def add_lab_noise(test, noise: float, seed: int):
@@ -42,7 +42,7 @@ def add_lab_noise(test, noise: float, seed: int):
 def plant(destination: Path, rate: float, effects: dict, noise: float = 0.01, seed: int = 0,
           resolution: str = "quick", amplitude: float | None = None,
           duration: float = 100e-6, tmax: float = 80e-6, nranks: int = 1,
-          material: str = "ZrB2-SiC-static") -> Path:
+          material: str = BASELINE_MATERIAL) -> Path:
     """Simulate one test (the pulse amplitude tuned to `rate`; or `amplitude` as given, the
     rate then being only the first guess of the strain rate) with `effects` planted and write
     its lab record, noisy, into `destination`."""

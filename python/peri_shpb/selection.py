@@ -170,6 +170,11 @@ class ExtensionFit:
         return self.scaled_delta_chi2 >= SIGNIFICANT_DELTA_CHI2 and self.heldout_gain > 0
 
     @property
+    def best_run(self) -> int:
+        """Index (into `coordinate`) of the evaluation with the lowest misfit."""
+        return int(np.argmin(self.per_test_chi2.sum(axis=1)))
+
+    @property
     def u_sigma(self) -> float | None:
         if not self.curvature:
             return None

@@ -34,6 +34,11 @@ BAR = dict(bar_youngs_modulus_Pa=190e9, bar_density_kg_m3=7850.0, bar_diameter_m
 SPECIMEN = dict(specimen_diameter_m=0.010, specimen_thickness_m=0.005)
 GAUGE_DISTANCE_M = 0.6
 
+# the baseline model that compare, diagnose and study measure the data against: the static
+# material of potentials/ZrB2-SiC.peri, rate-independent G_c (K_IC = 4.68 MPa m^0.5, Eq 3.12)
+BASELINE_MATERIAL = "ZrB2-SiC-static"
+BASELINE_GC = 43.80                  # J/m^2
+
 
 def spacing(resolution: str) -> float:
     """The particle spacing of a resolution name, or a clear error."""
@@ -297,7 +302,7 @@ def waveform_residuals(measured, simulated) -> dict:
 
 
 def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nranks: int = 1,
-                      material: str = "ZrB2-SiC-static", rate: float | None = None,
+                      material: str = BASELINE_MATERIAL, rate: float | None = None,
                       effects: dict | None = None, quiet: bool = False,
                       tpost: float = 0.0, tmax: float | None = None) -> dict:
     """One run of a measured test, driven by its own incident wave: OUT gets the simulated

@@ -39,14 +39,14 @@ from .data import load_summary
 from .errors import PeriShpbError
 from .lammps import ROOT, run_deck
 from .reduce import summary_dict
-from .simulate import log_counts, reduce_run, spacing
+from .simulate import BASELINE_GC, log_counts, reduce_run, spacing
 
 DECK_DIR = ROOT / "examples" / "brazil"
 INCLUDE = DECK_DIR / "brazil.include"
 DEFAULT_DATA = DECK_DIR / "data" / "tests.csv"
 
 
-GC_BASELINE = 43.80                  # J/m^2: K_IC = 4.68 MPa m^0.5 through Eq 3.12
+GC_BASELINE = BASELINE_GC           # J/m^2: K_IC = 4.68 MPa m^0.5 through Eq 3.12
 EQ_4_1 = (27.13, 43.80)              # the paper's fitted law G_dc = a rate + b
 PAPER_HORIZON_M = 1.01 * math.sqrt(3.0) * (math.pi * 0.005 ** 2 * 0.005 / 120000) ** (1 / 3)
 PULSE_DURATION_S = 200e-6            # half-sine; the peak comes on its rising half

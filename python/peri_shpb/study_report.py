@@ -575,8 +575,8 @@ def diagnosis_section(d: dict) -> str:
           f"**{d['cause']}**: {d['reason']}. Full report: [{d['report']}]({d['report']}).", ""]
     share = d.get("inertia_share_of_rate_effect")
     if share is not None:
-        md += [f"The baseline (G_c = 43.80 J/m^2 at every rate) reproduces {100 * share:.1f}% of "
-               f"the measured rise of the peak with the strain rate: inertia alone.", ""]
+        from .diagnose_report import inertia_share_sentence
+        md += [inertia_share_sentence(share), ""]
     rows = []
     for name, p in d["parameters"].items():
         e = d["extensions"][name]

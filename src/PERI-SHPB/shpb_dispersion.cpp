@@ -93,6 +93,15 @@ namespace {
     }
   }
 
+  // The arguments that propagate(), propagate_record() and continuation_reach() share.
+  void check_propagation_arguments(double sample_interval, double distance)
+  {
+    if (!std::isfinite(sample_interval) || sample_interval <= 0.0)
+      throw std::invalid_argument("shpb dispersion: sample interval must be positive");
+    if (!std::isfinite(distance) || distance < 0.0)
+      throw std::invalid_argument("shpb dispersion: propagation distance must be >= 0");
+  }
+
   struct FftwDeleter {
     void operator()(void *memory) const { fftw_free(memory); }
   };
@@ -377,10 +386,7 @@ std::vector<double> PochhammerChreeDispersion::propagate(const std::vector<doubl
                                                          double sample_interval, double distance,
                                                          PropagationDirection direction) const
 {
-  if (!std::isfinite(sample_interval) || sample_interval <= 0.0)
-    throw std::invalid_argument("shpb dispersion: sample interval must be positive");
-  if (!std::isfinite(distance) || distance < 0.0)
-    throw std::invalid_argument("shpb dispersion: propagation distance must be >= 0");
+  check_propagation_arguments(sample_interval, distance);
   if (signal.empty() || distance == 0.0) return signal;
 
   // Pad enough that shifted content cannot wrap into the output window (Forward delays,
@@ -433,10 +439,7 @@ PochhammerChreeDispersion::propagate_record(const std::vector<double> &record,
                                             double sample_interval, double distance,
                                             PropagationDirection direction) const
 {
-  if (!std::isfinite(sample_interval) || sample_interval <= 0.0)
-    throw std::invalid_argument("shpb dispersion: sample interval must be positive");
-  if (!std::isfinite(distance) || distance < 0.0)
-    throw std::invalid_argument("shpb dispersion: propagation distance must be >= 0");
+  check_propagation_arguments(sample_interval, distance);
   if (record.empty() || distance == 0.0) return record;
 
   // hold the last value, then a raised-cosine taper to 0, each over the largest shift
@@ -459,10 +462,7 @@ double PochhammerChreeDispersion::continuation_reach(double sample_interval, dou
 {
   if (!std::isfinite(tolerance) || tolerance <= 0.0)
     throw std::invalid_argument("shpb dispersion: tolerance must be positive");
-  if (!std::isfinite(sample_interval) || sample_interval <= 0.0)
-    throw std::invalid_argument("shpb dispersion: sample interval must be positive");
-  if (!std::isfinite(distance) || distance < 0.0)
-    throw std::invalid_argument("shpb dispersion: propagation distance must be >= 0");
+  check_propagation_arguments(sample_interval, distance);
   if (distance == 0.0) return 0.0;
   // A unit step at sample `span`, held (the record ends well after the step's influence);
   // nothing moves by more than the largest shift, so the precursor fits ahead of it.

@@ -54,6 +54,8 @@ def test_fit_recovers_the_parameter_its_uncertainty_and_the_heldout_misfit():
     assert fit.u_sigma == pytest.approx(1 / math.sqrt(6.25e4), rel=0.2)
     assert fit.heldout_u == pytest.approx([truth, truth], abs=0.03)
     assert fit.significant and fit.heldout_gain > 0.99
+    # the best real run is the evaluation closest to the truth (0.8), not the interpolation
+    assert us[fit.best_run] == 0.8
 
 
 def test_an_extension_that_does_not_help_is_not_significant_and_none_is_the_cause():
@@ -118,3 +120,14 @@ def test_a_start_guess_from_noisy_features_stays_inside_the_bounds():
     assert safe_start(modulus, float("nan")) == pytest.approx(math.sqrt(100.0 * 2000.0))
     assert safe_start(modulus, 1e5) == 2000.0 and safe_start(modulus, 420.0) == 420.0
     assert safe_start(CANDIDATES["rate_gc_power"], -1.0) == 0.05
+
+
+def test_max_and_rms_of_relative_errors():
+    from peri_shpb.compare import max_rms_percent, summarise
+    assert max_rms_percent([]) is None
+    entry = max_rms_percent([0.03, -0.04])
+    assert entry["max_percent"] == pytest.approx(4.0)
+    assert entry["rms_percent"] == pytest.approx(100 * math.sqrt((0.03 ** 2 + 0.04 ** 2) / 2))
+    rows = [{"differences": {"peak": -0.1}}, {"differences": {"peak": None}}]
+    assert summarise(rows, "peak") == {"max_percent": pytest.approx(10.0),
+                                       "rms_percent": pytest.approx(10.0), "tests": 1}

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <vector>
 
 using PeriShpb::PochhammerChreeDispersion;
@@ -309,4 +310,21 @@ TEST(Dispersion, RecordContinuationLeavesCompleteSignalsAlone)
   // Backward the step's oscillation leads: the continuation reaches much further back.
   EXPECT_GT(bar.continuation_reach(dt, 0.6, PropagationDirection::Backward),
             3.0 * bar.continuation_reach(dt, 0.6, PropagationDirection::Forward));
+}
+
+TEST(Dispersion, BadSampleIntervalOrDistanceIsRefusedByEveryPropagation)
+{
+  const auto &bar = study_bar();
+  const std::vector<double> signal(64, 1.0);
+  const auto forward = PropagationDirection::Forward;
+  for (double dt : {0.0, -1e-7, std::nan("")}) {
+    EXPECT_THROW(bar.propagate(signal, dt, 0.6, forward), std::invalid_argument);
+    EXPECT_THROW(bar.propagate_record(signal, dt, 0.6, forward), std::invalid_argument);
+    EXPECT_THROW(bar.continuation_reach(dt, 0.6, forward), std::invalid_argument);
+  }
+  for (double distance : {-0.1, std::nan("")}) {
+    EXPECT_THROW(bar.propagate(signal, 1e-7, distance, forward), std::invalid_argument);
+    EXPECT_THROW(bar.propagate_record(signal, 1e-7, distance, forward), std::invalid_argument);
+    EXPECT_THROW(bar.continuation_reach(1e-7, distance, forward), std::invalid_argument);
+  }
 }
