@@ -484,16 +484,18 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
 
 def parameter_entry(candidate: Candidate, fit: ExtensionFit, evaluated: dict) -> dict:
     value = candidate.to_value(fit.u_fit)
-    sigma_u = fit.u_sigma
-    if sigma_u is None:
-        uncertainty = None
-    elif candidate.log:
-        uncertainty = value * sigma_u
-    else:
-        uncertainty = sigma_u
+
+    def in_units(sigma_u):       # a log coordinate's sigma is relative
+        if sigma_u is None:
+            return None
+        return value * sigma_u if candidate.log else sigma_u
+
     lo, hi = candidate.u_bounds
     us = sorted(evaluated)
-    return {"value": value, "uncertainty": uncertainty, "unit": EFFECTS[candidate.name].unit,
+    return {"value": value, "uncertainty": in_units(fit.u_sigma),
+            "uncertainty_curvature": in_units(fit.u_sigma_curvature),
+            "uncertainty_jackknife": in_units(fit.u_sigma_jackknife),
+            "unit": EFFECTS[candidate.name].unit,
             "at_bound": bool(abs(fit.u_fit - lo) < 1e-9 or abs(fit.u_fit - hi) < 1e-9),
             "bracketed": fit.curvature is not None,
             "evaluations": [[candidate.to_value(u), float(fit.per_test_chi2[i].sum())]

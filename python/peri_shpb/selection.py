@@ -175,10 +175,28 @@ class ExtensionFit:
         return int(np.argmin(self.per_test_chi2.sum(axis=1)))
 
     @property
-    def u_sigma(self) -> float | None:
+    def u_sigma_curvature(self) -> float | None:
+        """From the curvature c of the misfit: sqrt(scale / c). It trusts the sigmas, and the
+        simulation's own scatter between neighbouring runs is in them only as a floor."""
         if not self.curvature:
             return None
         return math.sqrt(self.scale / self.curvature)
+
+    @property
+    def u_sigma_jackknife(self) -> float | None:
+        """Jackknife standard error over the tests, from the leave-one-out fits:
+        sqrt((n-1)/n sum (u_k - mean u_k)^2). It sees what the sigmas miss (each test's
+        runs scatter on their own), but rests on n tests only."""
+        u = np.asarray(self.heldout_u, dtype=float)
+        if u.size < 2 or not np.all(np.isfinite(u)):
+            return None
+        return math.sqrt((u.size - 1) / u.size * float(np.sum((u - u.mean()) ** 2)))
+
+    @property
+    def u_sigma(self) -> float | None:
+        """The quoted uncertainty: the larger of the two estimates."""
+        parts = [s for s in (self.u_sigma_curvature, self.u_sigma_jackknife) if s is not None]
+        return max(parts) if parts else None
 
 
 def fit_extension(name: str, coordinate, features, measured, sigma, chi2_baseline_per_test,

@@ -51,7 +51,7 @@ def test_fit_recovers_the_parameter_its_uncertainty_and_the_heldout_misfit():
     assert fit.u_fit == pytest.approx(truth, abs=0.02)
     assert fit.chi2_fit < 5
     # chi2 = sum(slope^2) (u - truth)^2 / sigma^2: curvature 1.25e4 + 5e4
-    assert fit.u_sigma == pytest.approx(1 / math.sqrt(6.25e4), rel=0.2)
+    assert fit.u_sigma_curvature == pytest.approx(1 / math.sqrt(6.25e4), rel=0.2)
     assert fit.heldout_u == pytest.approx([truth, truth], abs=0.03)
     assert fit.significant and fit.heldout_gain > 0.99
     # the best real run is the evaluation closest to the truth (0.8), not the interpolation
@@ -131,3 +131,21 @@ def test_max_and_rms_of_relative_errors():
     rows = [{"differences": {"peak": -0.1}}, {"differences": {"peak": None}}]
     assert summarise(rows, "peak") == {"max_percent": pytest.approx(10.0),
                                        "rms_percent": pytest.approx(10.0), "tests": 1}
+
+
+def test_the_quoted_uncertainty_is_the_larger_of_curvature_and_jackknife():
+    # two tests that agree with each other: the curvature decides; that disagree: the
+    # jackknife (|u_1 - u_2| / 2 for two tests) does
+    us = np.array([0.2, 0.5, 0.8, 1.1])
+    slopes = np.array([[1.0, 0.5], [2.0, -1.0]])
+    sigma = np.full((2, 2), 0.01)
+    features = np.array([[u * s for s in slopes] for u in us])
+    for truths, jack in (((0.7, 0.7), 0.0), ((0.6, 0.8), 0.1)):
+        measured = np.array([t * s for t, s in zip(truths, slopes)])
+        base = np.array([misfit(0 * s, m, g) for s, m, g in zip(slopes, measured, sigma)])
+        fit = fit_extension("x", us, features, measured, sigma, base, dof=3)
+        assert fit.u_sigma_jackknife == pytest.approx(jack, abs=0.02)
+        assert fit.u_sigma == max(fit.u_sigma_curvature, fit.u_sigma_jackknife)
+    assert fit.u_sigma == fit.u_sigma_jackknife > fit.u_sigma_curvature
+    one = fit_extension("x", us, features[:, :1], measured[:1], sigma[:1], base[:1], dof=1)
+    assert one.u_sigma_jackknife is None and one.u_sigma == one.u_sigma_curvature
