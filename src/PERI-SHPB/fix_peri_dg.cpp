@@ -363,11 +363,9 @@ void FixPeriDG::surface_correction(int *ilist, int inum)
       vol.push_back(vfrac[j]);
       w.push_back(weight[i][jj]);
     }
-    // Young's modulus the micro-modulus stands for (the inverse of micro_modulus_3d/2d)
-    const double c = cmod[type[i]][type[i]], delta = horizon[type[i]][type[i]];
-    const double youngs = (dimension == 3)
-        ? c * PeriShpb::PI * pow(delta, 4) / 12.0
-        : c * PeriShpb::PI * (thickness && *thickness > 0.0 ? *thickness : 1.0) * pow(delta, 3) / 9.0;
+    const double c = cmod[type[i]][type[i]];
+    const double youngs = PeriShpb::youngs_modulus_of_micro_modulus(
+        c, horizon[type[i]][type[i]], dimension, thickness && *thickness > 0.0 ? *thickness : 1.0);
     PeriShpb::surface_correction_factors(npartner[i], vec.data(), vol.data(), w.data(), c, youngs,
                                          dimension, point_factor[i]);
   }
@@ -431,9 +429,8 @@ void FixPeriDG::isotropic_correction(int *ilist, int inum)
   auto thickness = (double *) force->pair->extract("thickness", dim);
   const double sheet = (thickness && *thickness > 0.0) ? *thickness : 1.0;
   auto stiffness = [&](int i, double *out) {
-    const double c = cmod[type[i]][type[i]], delta = horizon[type[i]][type[i]];
-    const double youngs = dimension == 3 ? c * PeriShpb::PI * pow(delta, 4) / 12.0
-                                         : c * PeriShpb::PI * sheet * pow(delta, 3) / 9.0;
+    const double youngs = PeriShpb::youngs_modulus_of_micro_modulus(
+        cmod[type[i]][type[i]], horizon[type[i]][type[i]], dimension, sheet);
     PeriShpb::isotropic_bond_stiffness(youngs, out, dimension);
   };
   auto monomials = [&](int i, int j, double *t) {

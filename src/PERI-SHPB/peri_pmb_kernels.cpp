@@ -44,6 +44,13 @@ double micro_modulus_2d(double youngs, double horizon, double thickness)
   return 9.0 * youngs / (PI * thickness * std::pow(horizon, 3));
 }
 
+double youngs_modulus_of_micro_modulus(double micro_modulus, double horizon, int dimension,
+                                       double thickness)
+{
+  if (dimension == 3) return micro_modulus * PI * std::pow(horizon, 4) / 12.0;
+  return micro_modulus * PI * thickness * std::pow(horizon, 3) / 9.0;
+}
+
 double critical_stretch_3d(double gc, double micro_modulus, double horizon)
 {
   return std::sqrt(critical_stretch_sq_per_gc(3, micro_modulus, horizon, 1.0) * gc);

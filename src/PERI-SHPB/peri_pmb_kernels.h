@@ -32,6 +32,11 @@ double micro_modulus_3d(double youngs, double horizon);
 // so that c*V with V = area*h reproduces the plane-stress strain energy density.
 double micro_modulus_2d(double youngs, double horizon, double thickness);
 
+// The inverse of micro_modulus_3d (dimension 3) or micro_modulus_2d (dimension 2): the
+// Young's modulus a micro-modulus stands for.
+double youngs_modulus_of_micro_modulus(double micro_modulus, double horizon, int dimension,
+                                       double thickness);
+
 // Eq 3.5 inverted: G_c = pi c s0^2 delta^5 / 10  ->  s0 = sqrt(10 G_c / (pi c delta^5)).
 double critical_stretch_3d(double gc, double micro_modulus, double horizon);
 

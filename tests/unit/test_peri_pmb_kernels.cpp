@@ -25,6 +25,15 @@ TEST(MicroModulus, PlaneStressScalesWithThickness)
   EXPECT_DOUBLE_EQ(micro_modulus_2d(E, delta, 1e-3), 9.0 * E / (PI * 1e-3 * std::pow(delta, 3)));
 }
 
+TEST(MicroModulus, YoungsModulusOfMicroModulusInvertsBothForms)
+{
+  const double E = 500e9, delta = 1.5e-3, h = 5e-3;
+  EXPECT_NEAR(youngs_modulus_of_micro_modulus(micro_modulus_3d(E, delta), delta, 3, 0.0) / E, 1.0,
+              1e-14);
+  EXPECT_NEAR(youngs_modulus_of_micro_modulus(micro_modulus_2d(E, delta, h), delta, 2, h) / E, 1.0,
+              1e-14);
+}
+
 TEST(MicroModulus, RejectsNonPositiveInput)
 {
   EXPECT_THROW(micro_modulus_3d(-1.0, 1e-3), std::invalid_argument);
