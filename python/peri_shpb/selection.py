@@ -186,17 +186,19 @@ class ExtensionFit:
     def u_sigma_jackknife(self) -> float | None:
         """Jackknife standard error over the tests, from the leave-one-out fits:
         sqrt((n-1)/n sum (u_k - mean u_k)^2). It sees what the sigmas miss (each test's
-        runs scatter on their own), but rests on n tests only."""
+        runs scatter on their own), but rests on n tests only. None for a fit that is not
+        bracketed (on a bound, say): the leave-one-out fits would sit there too."""
         u = np.asarray(self.heldout_u, dtype=float)
-        if u.size < 2 or not np.all(np.isfinite(u)):
+        if not self.curvature or u.size < 2 or not np.all(np.isfinite(u)):
             return None
         return math.sqrt((u.size - 1) / u.size * float(np.sum((u - u.mean()) ** 2)))
 
     @property
     def u_sigma(self) -> float | None:
-        """The quoted uncertainty: the larger of the two estimates."""
-        parts = [s for s in (self.u_sigma_curvature, self.u_sigma_jackknife) if s is not None]
-        return max(parts) if parts else None
+        """The quoted uncertainty: the larger of the two estimates; None if not bracketed."""
+        if self.u_sigma_curvature is None:
+            return None
+        return max(self.u_sigma_curvature, self.u_sigma_jackknife or 0.0)
 
 
 def fit_extension(name: str, coordinate, features, measured, sigma, chi2_baseline_per_test,

@@ -149,3 +149,6 @@ def test_the_quoted_uncertainty_is_the_larger_of_curvature_and_jackknife():
     assert fit.u_sigma == fit.u_sigma_jackknife > fit.u_sigma_curvature
     one = fit_extension("x", us, features[:, :1], measured[:1], sigma[:1], base[:1], dof=1)
     assert one.u_sigma_jackknife is None and one.u_sigma == one.u_sigma_curvature
+    # a fit on a bound has no uncertainty at all, whatever its leave-one-out fits say
+    edge = fit_extension("x", us[:2], features[:2], measured, sigma, base, dof=3)
+    assert edge.curvature is None and edge.u_sigma is None and edge.u_sigma_jackknife is None
