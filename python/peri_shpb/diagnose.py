@@ -209,6 +209,17 @@ def measure_summary(summary) -> tuple[list, float, str]:
 # --------------------------------------------------------------------------- runs
 
 
+def run_window(span_s: float, effects: dict) -> dict:
+    """Specimen time a simulation of a waveform test covers: exactly the features' window
+    (plus 5 us), failure or not, since nothing after it is used. With bar dispersion the
+    gauge records lose their last ~10 us to the continuation of the FFT (fix shpb/bar), so
+    those runs go on for `span` after failure or the cap, as all runs once did."""
+    tmax = SIMULATED_SPAN_FACTOR * span_s + 5e-6
+    if "bar_dispersion" in effects:
+        return {"tmax": tmax, "tpost": span_s}
+    return {"tmax": tmax, "tmin": tmax, "tpost": 0.0}
+
+
 class Simulator:
     """Runs (and caches in DIR/runs) the simulation of a test for a set of effects."""
 
@@ -240,8 +251,7 @@ class Simulator:
         if test.kind == "waveforms":
             simulate_measured(test.path, where, resolution=self.resolution, nranks=self.nranks,
                               material=BASELINE_MATERIAL, rate=test.rate, effects=effects,
-                              quiet=True, tpost=test.span_s,
-                              tmax=SIMULATED_SPAN_FACTOR * test.span_s + 5e-6)
+                              quiet=True, **run_window(test.span_s, effects))
             values = feature_vector(reduce_smoothed(load_test(where)), test.span_s)
         else:
             amplitude = self.start_amplitude.get(test.name)

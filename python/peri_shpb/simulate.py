@@ -304,11 +304,12 @@ def waveform_residuals(measured, simulated) -> dict:
 def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nranks: int = 1,
                       material: str = BASELINE_MATERIAL, rate: float | None = None,
                       effects: dict | None = None, quiet: bool = False,
-                      tpost: float = 0.0, tmax: float | None = None) -> dict:
+                      tpost: float = 0.0, tmax: float | None = None,
+                      tmin: float = 0.0) -> dict:
     """One run of a measured test, driven by its own incident wave: OUT gets the simulated
     test in the measured-data format and comparison.json (features of both, waveform
-    residuals). The run stops `tpost` after the disc has failed, or `tmax` of specimen time
-    after the pulse reaches it (default: when the pulse is over)."""
+    residuals). The run stops `tpost` after the disc has failed (but not before `tmin`), or
+    `tmax` of specimen time after the pulse reaches it (default: when the pulse is over)."""
     dx = spacing(resolution)
     measured_test = load_test(test_dir)
     check_matches_decks(measured_test.setup, str(Path(test_dir) / "test.json"))
@@ -325,7 +326,7 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
     # dispersed over the gauge distance only (fix shpb/bar pulse_at)
     tmax = time[-1] if tmax is None else min(tmax, time[-1])
     variables = dict(dx=dx, rate=rate, pulse_file=pulse_file, pulse_table=1, tmax=tmax,
-                     tpost=tpost, material=material, include=INCLUDE,
+                     tmin=min(tmin, tmax), tpost=tpost, material=material, include=INCLUDE,
                      pulse_at=measured_test.setup.incident_gauge_distance_m,
                      **effect_variables(effects or {}, dx))
     log, wall = run_deck(DECK, workdir, variables, nranks=nranks, label="measured pulse:",

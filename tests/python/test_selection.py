@@ -152,3 +152,14 @@ def test_the_quoted_uncertainty_is_the_larger_of_curvature_and_jackknife():
     # a fit on a bound has no uncertainty at all, whatever its leave-one-out fits say
     edge = fit_extension("x", us[:2], features[:2], measured, sigma, base, dof=3)
     assert edge.curvature is None and edge.u_sigma is None and edge.u_sigma_jackknife is None
+
+
+def test_a_waveform_run_covers_the_feature_window_and_no_more():
+    from peri_shpb.diagnose import run_window
+    # failure does not end it before the window is covered, nothing runs past the window
+    assert run_window(27e-6, {}) == {"tmax": pytest.approx(32e-6), "tmin": pytest.approx(32e-6),
+                                     "tpost": 0.0}
+    assert run_window(27e-6, {"specimen_modulus": 400.0})["tpost"] == 0.0
+    # dispersed gauge records lose their end to the FFT continuation: the long tail stays
+    long = run_window(27e-6, {"bar_dispersion": 19.0})
+    assert long == {"tmax": pytest.approx(32e-6), "tpost": pytest.approx(27e-6)}
