@@ -492,7 +492,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     return result
 
 
-def parameter_entry(candidate: Candidate, fit: ExtensionFit, evaluated: dict) -> dict:
+def parameter_entry(candidate: Candidate, fit: ExtensionFit) -> dict:
     value = candidate.to_value(fit.u_fit)
 
     def in_units(sigma_u):       # a log coordinate's sigma is relative
@@ -501,15 +501,14 @@ def parameter_entry(candidate: Candidate, fit: ExtensionFit, evaluated: dict) ->
         return value * sigma_u if candidate.log else sigma_u
 
     lo, hi = candidate.u_bounds
-    us = sorted(evaluated)
     return {"value": value, "uncertainty": in_units(fit.u_sigma),
             "uncertainty_curvature": in_units(fit.u_sigma_curvature),
             "uncertainty_jackknife": in_units(fit.u_sigma_jackknife),
             "unit": EFFECTS[candidate.name].unit,
             "at_bound": bool(abs(fit.u_fit - lo) < 1e-9 or abs(fit.u_fit - hi) < 1e-9),
             "bracketed": fit.curvature is not None,
-            "evaluations": [[candidate.to_value(u), float(fit.per_test_chi2[i].sum())]
-                            for i, u in enumerate(us)],
+            "evaluations": [[candidate.to_value(u), float(chi2.sum())]
+                            for u, chi2 in zip(fit.coordinate, fit.per_test_chi2)],
             "heldout_values": [candidate.to_value(u) for u in fit.heldout_u],
             "search_stopped": fit.stopped, "baseline": candidate.baseline}
 
@@ -518,16 +517,15 @@ def build_report(tests, baseline, chi2_base, fits, evaluations, cause,
                  reason, resolution, noise_note, error_before) -> dict:
     extensions, parameters, after_by = {}, {}, {}
     for name, fit in fits.items():
-        parameters[name] = parameter_entry(CANDIDATES[name], fit, evaluations[name])
-        best_u = sorted(evaluations[name])[fit.best_run]
-        after_by[name] = feature_errors(tests, evaluations[name][best_u])
+        parameters[name] = parameter_entry(CANDIDATES[name], fit)
+        after_by[name] = feature_errors(tests, evaluations[name][fit.best_u])
         extensions[name] = {
             "misfit_baseline": fit.chi2_baseline, "misfit_fitted": fit.chi2_fit,
             "misfit_drop": fit.delta_chi2, "noise_scale": fit.scale,
             "scaled_misfit_drop": fit.scaled_delta_chi2, "heldout_misfit": fit.heldout_chi2,
             "heldout_gain": fit.heldout_gain, "significant": fit.significant,
             "error_after": after_by[name],
-            "best_run_value": CANDIDATES[name].to_value(best_u)}
+            "best_run_value": CANDIDATES[name].to_value(fit.best_u)}
     error_after = after_by[cause] if cause != "none" else error_before
     return {
         "cause": cause,

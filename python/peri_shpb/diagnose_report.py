@@ -87,9 +87,8 @@ def plot_peaks(path: Path, result: dict, tests, baseline, evaluations, fits):
     ax.plot(rates[order], [baseline[k][0] for k in order], "o--", color="0.5",
             label="baseline")
     for name, ev in evaluations.items():
-        best = sorted(ev)[fits[name].best_run]
         style = "-" if name == result["cause"] else ":"
-        ax.plot(rates[order], [ev[best][k][0] for k in order], style, marker=".",
+        ax.plot(rates[order], [ev[fits[name].best_u][k][0] for k in order], style, marker=".",
                 label=f"{name} fitted")
     ax.set_xlabel(r"strain rate (s$^{-1}$)")
     ax.set_ylabel("peak splitting stress (MPa)")
@@ -137,7 +136,7 @@ def write_report(out: Path, result: dict, tests, baseline, evaluations, fits):
     cause = result["cause"]
     fitted = None
     if cause != "none":
-        fitted = evaluations[cause][sorted(evaluations[cause])[fits[cause].best_run]]
+        fitted = evaluations[cause][fits[cause].best_u]
     wave_figures = []
     for k, t in enumerate(tests):
         if t.kind == "waveforms":

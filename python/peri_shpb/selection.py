@@ -175,6 +175,11 @@ class ExtensionFit:
         return int(np.argmin(self.per_test_chi2.sum(axis=1)))
 
     @property
+    def best_u(self) -> float:
+        """The coordinate of that evaluation: the key of its run among the evaluations."""
+        return float(self.coordinate[self.best_run])
+
+    @property
     def u_sigma_curvature(self) -> float | None:
         """From the curvature c of the misfit: sqrt(scale / c). It trusts the sigmas, and the
         simulation's own scatter between neighbouring runs is in them only as a floor."""
@@ -196,9 +201,10 @@ class ExtensionFit:
     @property
     def u_sigma(self) -> float | None:
         """The quoted uncertainty: the larger of the two estimates; None if not bracketed."""
-        if self.u_sigma_curvature is None:
+        curvature = self.u_sigma_curvature
+        if curvature is None:
             return None
-        return max(self.u_sigma_curvature, self.u_sigma_jackknife or 0.0)
+        return max(curvature, self.u_sigma_jackknife or 0.0)
 
 
 def fit_extension(name: str, coordinate, features, measured, sigma, chi2_baseline_per_test,

@@ -56,6 +56,7 @@ def test_fit_recovers_the_parameter_its_uncertainty_and_the_heldout_misfit():
     assert fit.significant and fit.heldout_gain > 0.99
     # the best real run is the evaluation closest to the truth (0.8), not the interpolation
     assert us[fit.best_run] == 0.8
+    assert fit.best_u == 0.8
 
 
 def test_an_extension_that_does_not_help_is_not_significant_and_none_is_the_cause():
