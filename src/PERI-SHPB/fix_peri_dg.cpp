@@ -34,6 +34,14 @@ static constexpr int PER_PARTNER = 4;
 static constexpr int PER_ATOM = 8;
 static constexpr int NOUTPUT = 8;
 
+// the sheet thickness of a 2d model as the pair style knows it (1 when it has none)
+static double sheet_thickness(Pair *pair)
+{
+  int dim;
+  auto thickness = (double *) pair->extract("thickness", dim);
+  return (thickness && *thickness > 0.0) ? *thickness : 1.0;
+}
+
 /* ---------------------------------------------------------------------- */
 
 FixPeriDG::FixPeriDG(LAMMPS *lmp, int narg, char **arg) :
@@ -200,10 +208,7 @@ double FixPeriDG::family_radius() const
 double FixPeriDG::cell_size(double volume) const
 {
   if (domain->dimension == 3) return cbrt(volume);
-  int dim;
-  auto thickness = (double *) force->pair->extract("thickness", dim);
-  const double h = (thickness && *thickness > 0.0) ? *thickness : 1.0;
-  return sqrt(volume / h);
+  return sqrt(volume / sheet_thickness(force->pair));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -349,7 +354,7 @@ void FixPeriDG::surface_correction(int *ilist, int inum)
   double *vfrac = atom->vfrac;
   int *type = atom->type;
   const int dimension = domain->dimension;
-  auto thickness = (double *) force->pair->extract("thickness", dim);
+  const double sheet = sheet_thickness(force->pair);
   std::vector<double> vec, vol, w;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -364,8 +369,8 @@ void FixPeriDG::surface_correction(int *ilist, int inum)
       w.push_back(weight[i][jj]);
     }
     const double c = cmod[type[i]][type[i]];
-    const double youngs = PeriShpb::youngs_modulus_of_micro_modulus(
-        c, horizon[type[i]][type[i]], dimension, thickness && *thickness > 0.0 ? *thickness : 1.0);
+    const double youngs =
+        PeriShpb::youngs_modulus_of_micro_modulus(c, horizon[type[i]][type[i]], dimension, sheet);
     PeriShpb::surface_correction_factors(npartner[i], vec.data(), vol.data(), w.data(), c, youngs,
                                          dimension, point_factor[i]);
   }
@@ -426,8 +431,7 @@ void FixPeriDG::isotropic_correction(int *ilist, int inum)
   // the isotropic stiffness of point i, from the Young's modulus its micro-modulus stands for
   // (the inverse of micro_modulus_3d / micro_modulus_2d)
   const int dimension = domain->dimension;
-  auto thickness = (double *) force->pair->extract("thickness", dim);
-  const double sheet = (thickness && *thickness > 0.0) ? *thickness : 1.0;
+  const double sheet = sheet_thickness(force->pair);
   auto stiffness = [&](int i, double *out) {
     const double youngs = PeriShpb::youngs_modulus_of_micro_modulus(
         cmod[type[i]][type[i]], horizon[type[i]][type[i]], dimension, sheet);
