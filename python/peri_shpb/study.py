@@ -46,7 +46,6 @@ INCLUDE = DECK_DIR / "brazil.include"
 DEFAULT_DATA = DECK_DIR / "data" / "tests.csv"
 
 
-GC_BASELINE = BASELINE_GC           # J/m^2: K_IC = 4.68 MPa m^0.5 through Eq 3.12
 EQ_4_1 = (27.13, 43.80)              # the paper's fitted law G_dc = a rate + b
 PAPER_HORIZON_M = 1.01 * math.sqrt(3.0) * (math.pi * 0.005 ** 2 * 0.005 / 120000) ** (1 / 3)
 PULSE_DURATION_S = 200e-6            # half-sine; the peak comes on its rising half
@@ -236,7 +235,7 @@ def baseline_stage(cache: RunCache, test: StudyTest, pulse_Pa: float) -> Run:
     """The rate-independent G_c of the quasi-static toughness, driven by the test's own
     incident pulse (the one the inversion found), as the paper drove its simulations by
     the measured incident waves. Its strain rate is whatever that pulse gives it."""
-    return cache.run(test, "baseline", pulse_Pa, GC_BASELINE)
+    return cache.run(test, "baseline", pulse_Pa, BASELINE_GC)
 
 
 def best_run(runs: list[Run], test: StudyTest) -> Run:

@@ -12,6 +12,7 @@ from . import fracture
 from .data import load_test
 from .dump import dump_series, read_dump
 from .reduce import ReductionOptions, reduce_test
+from .simulate import BASELINE_GC
 
 RADIUS_M = 0.005
 THICKNESS_M = 0.005
@@ -222,7 +223,7 @@ def comparison_sentence(name, ours, other, what) -> str:
 
 def write_report(out: Path, options, results, law, loo_laws, dx, timings, data_line,
                  figures=True, progress=None) -> dict:
-    from .study import EQ_4_1, GC_BASELINE, PAPER_HORIZON_M, PEAK_TOL, RATE_TOL, best_run, \
+    from .study import EQ_4_1, PAPER_HORIZON_M, PEAK_TOL, RATE_TOL, best_run, \
         error_summary
 
     out = Path(out)
@@ -348,7 +349,7 @@ def write_report(out: Path, options, results, law, loo_laws, dx, timings, data_l
         "errors": summaries, "straight_line_through_data": data_line,
         "per_rate": per_rate, "figures": figure_files}
     (out / "report.md").write_text(markdown(study, tests, timings, law, scale, summaries,
-                                            GC_BASELINE, figure_files))
+                                            BASELINE_GC, figure_files))
     return study
 
 

@@ -64,7 +64,7 @@ def test_diagnose_names_the_planted_effect(case, tmp_path):
     found = report["parameters"]
     summary = {n: round(p["value"], 3) for n, p in found.items()}
     print(f"{case}: planted {planted}, cause {report['cause']}, fitted {summary}")
-    for name, p in found.items():       # the uncertainty's coverage is judged from these
+    for name, p in found.items():       # shown when the case fails (pytest keeps it otherwise)
         print(f"  {name}: {p['value']:.4g} +- {p['uncertainty']} (curvature "
               f"{p['uncertainty_curvature']}, jackknife {p['uncertainty_jackknife']}) {p['unit']}")
     if planted is None:
