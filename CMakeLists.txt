@@ -38,7 +38,12 @@ add_library(peri_shpb_kernels STATIC
   src/PERI-SHPB/shpb_bar_solver.cpp
   src/PERI-SHPB/shpb_bar_properties.cpp
   src/PERI-SHPB/shpb_dispersion.cpp
-  src/PERI-SHPB/peri_fragments.cpp)
+  src/PERI-SHPB/peri_fragments.cpp
+  src/PERI-SHPB/shpb_contact_law.cpp
+  src/PERI-SHPB/shpb_contact_penalty.cpp
+  src/PERI-SHPB/shpb_contact_foundation.cpp
+  src/PERI-SHPB/shpb_contact_hertz.cpp
+  src/PERI-SHPB/shpb_specimen_surface.cpp)
 target_include_directories(peri_shpb_kernels PUBLIC src/PERI-SHPB ${FFTW3_INCLUDE_DIR})
 target_link_libraries(peri_shpb_kernels PUBLIC ${FFTW3_LIBRARY})
 
