@@ -139,6 +139,23 @@ def add_resolution_option(parser, default: str):
                         + f" (default: {default})")
 
 
+def add_discretisation_options(parser):
+    """--horizon and --contact: the rest of the discretisation besides the spacing."""
+    from .simulate import CONTACTS
+
+    parser.add_argument("--horizon", type=float, metavar="H",
+                        help="peridynamic horizon in m, held fixed whatever the resolution "
+                             "(default: 3 particle spacings)")
+    parser.add_argument("--contact", choices=list(CONTACTS), default="penalty",
+                        help="bar-specimen contact: penalty (on particle centres, the original) "
+                             "or hertz (Hertz's line contact on the disc's true surface; "
+                             "doc/fix_shpb_bar.rst) (default: penalty)")
+
+
+def discretisation_arguments(args) -> dict:
+    return dict(horizon=args.horizon, contact=args.contact)
+
+
 def add_simulate_command(subparsers):
     parser = subparsers.add_parser(
         "simulate", help="simulate the dynamic Brazilian-disc test at a strain rate",
@@ -153,6 +170,7 @@ def add_simulate_command(subparsers):
                              "(gauges.csv + test.json) instead of tuning a half-sine; DIR gets "
                              "comparison.json (features and waveform residuals)")
     add_resolution_option(parser, "default")
+    add_discretisation_options(parser)
     parser.add_argument("--out", type=Path, required=True, metavar="DIR")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks (default 1)")
     parser.add_argument("--amplitude", type=float, help="first pulse amplitude to try (Pa)")
@@ -176,7 +194,8 @@ def run_simulate(args) -> int:
 
         comparison = simulate_measured(args.incident, args.out, resolution=args.resolution,
                                        nranks=args.np, material=args.material or
-                                       "ZrB2-SiC-static", rate=args.rate, effects=effects)
+                                       "ZrB2-SiC-static", rate=args.rate, effects=effects,
+                                       **discretisation_arguments(args))
         print(json.dumps({k: comparison[k] for k in ("measured", "simulated", "residuals")},
                          indent=2))
         return 0
@@ -187,7 +206,8 @@ def run_simulate(args) -> int:
           f"output in {args.out}", flush=True)
     result = simulate(args.rate, args.out, resolution=args.resolution, nranks=args.np,
                       amplitude=args.amplitude, duration=args.duration,
-                      material=args.material or "ZrB2-SiC", effects=effects)
+                      material=args.material or "ZrB2-SiC", effects=effects,
+                      **discretisation_arguments(args))
     print(f"done: {result.particles} particles, {result.bonds} bonds; strain rate "
           f"{result.summary['strain_rate_per_s']:.3f} 1/s, peak splitting stress "
           f"{result.summary['peak_stress_MPa']:.1f} MPa")
@@ -220,6 +240,7 @@ def add_study_command(subparsers):
                     "resumes: finished runs in DIR/runs are reused. See doc/study.rst.")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR")
     add_resolution_option(parser, "default")
+    add_discretisation_options(parser)
     parser.add_argument("--rates", type=_rate_list, metavar="LIST",
                         help="only the tests at these strain rates, e.g. 13.48,24.47,53.61")
     parser.add_argument("--data", type=Path, default=DEFAULT_DATA, metavar="CSV",
@@ -245,7 +266,7 @@ def run_study_command(args) -> int:
     study = run_study(StudyOptions(out=args.out, resolution=args.resolution, data=args.data,
                                    rates=args.rates, ranks=args.np, jobs=args.jobs,
                                    quiet=args.quiet, figures=not args.no_figures,
-                                   diagnose=args.diagnose))
+                                   diagnose=args.diagnose, **discretisation_arguments(args)))
     fit = study["fit"]
     print(f"G_dc = ({fit['a_J_m2_s']:.2f} +- {fit['sigma_a']:.2f}) rate + "
           f"({fit['b_J_m2']:.1f} +- {fit['sigma_b']:.1f}) J/m^2; fitted-law peak errors max "
@@ -303,6 +324,7 @@ def add_diagnose_command(subparsers):
     parser.add_argument("data", metavar="DATA", type=Path, help="test set directory")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR")
     add_resolution_option(parser, "quick")
+    add_discretisation_options(parser)
     parser.add_argument("--effects", type=lambda s: [x.strip() for x in s.split(",") if x],
                         metavar="LIST", help="comma-separated extensions to try (default all)")
     parser.add_argument("--max-evaluations", type=int, default=5, metavar="N",
@@ -317,7 +339,7 @@ def run_diagnose(args) -> int:
 
     report = diagnose(args.data, args.out, resolution=args.resolution, nranks=args.np,
                       jobs=args.jobs, effects=args.effects,
-                      max_evaluations=args.max_evaluations)
+                      max_evaluations=args.max_evaluations, **discretisation_arguments(args))
     print(f"cause: {report['cause']}; {args.out / 'report.md'}")
     return 0
 

@@ -39,8 +39,8 @@ from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
 from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, fit_extension, minimise,
                         misfit, relative_scatter_about_line, select_cause)
-from .simulate import (BASELINE_GC, BASELINE_MATERIAL, EFFECTS, simulate, simulate_measured,
-                       spacing)
+from .simulate import (BASELINE_GC, BASELINE_MATERIAL, EFFECTS, discretisation_tag,
+                       discretisation_variables, simulate, simulate_measured, spacing)
 
 # every record, measured or simulated, is reduced with the same low-pass filter
 SMOOTHING_S = 1e-6
@@ -223,9 +223,11 @@ def run_window(span_s: float, effects: dict) -> dict:
 class Simulator:
     """Runs (and caches in DIR/runs) the simulation of a test for a set of effects."""
 
-    def __init__(self, out: Path, resolution: str, nranks: int, jobs: int, quiet: bool):
-        self.root = out / "runs" / resolution
+    def __init__(self, out: Path, resolution: str, nranks: int, jobs: int, quiet: bool,
+                 horizon: float | None = None, contact: str = "penalty"):
+        self.root = out / "runs" / discretisation_tag(resolution, horizon, contact)
         self.resolution, self.nranks, self.quiet = resolution, nranks, quiet
+        self.discretisation = dict(horizon=horizon, contact=contact)
         self.pool = ThreadPoolExecutor(max_workers=jobs)
         self.lock = threading.Lock()
         self.made = self.reused = 0
@@ -251,7 +253,8 @@ class Simulator:
         if test.kind == "waveforms":
             simulate_measured(test.path, where, resolution=self.resolution, nranks=self.nranks,
                               material=BASELINE_MATERIAL, rate=test.rate, effects=effects,
-                              quiet=True, **run_window(test.span_s, effects))
+                              quiet=True, **run_window(test.span_s, effects),
+                              **self.discretisation)
             values = feature_vector(reduce_smoothed(load_test(where)), test.span_s)
         else:
             amplitude = self.start_amplitude.get(test.name)
@@ -259,7 +262,7 @@ class Simulator:
                 result = simulate(test.rate, where, resolution=self.resolution,
                                   nranks=self.nranks, material=BASELINE_MATERIAL,
                                   effects=effects, amplitude=amplitude, tolerance=0.03,
-                                  max_runs=5, quiet=True)
+                                  max_runs=5, quiet=True, **self.discretisation)
                 amp, peak = result.amplitude_Pa, result.summary["peak_stress_MPa"]
             except PeriShpbError:
                 # the closest run stands, with its rate noted in summary.json
@@ -429,8 +432,9 @@ def inertia_share(tests: list, baseline: np.ndarray) -> float | None:
 
 def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              jobs: int | None = None, effects: list | None = None, max_evaluations: int = 5,
-             quiet: bool = False, seed: int = 0) -> dict:
-    spacing(resolution)
+             quiet: bool = False, seed: int = 0, horizon: float | None = None,
+             contact: str = "penalty") -> dict:
+    discretisation_variables(spacing(resolution), horizon, contact)
     names = list(effects or CANDIDATES)
     unknown = [n for n in names if n not in CANDIDATES]
     if unknown:
@@ -451,7 +455,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     if not tests:
         raise PeriShpbError(f"{data}: no test to diagnose")
     jobs = jobs or max(1, (os.cpu_count() or 1) // nranks)
-    simulator = Simulator(out, resolution, nranks, jobs, quiet)
+    simulator = Simulator(out, resolution, nranks, jobs, quiet, horizon, contact)
     t0 = time.time()
 
     def say(text):

@@ -26,7 +26,8 @@ from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
 DECK = ROOT / "examples" / "shpb" / "in.shpb"
 INCLUDE = ROOT / "examples" / "brazil" / "brazil.include"
 
-# particle spacing (m) of the disc, shared with `study`; the horizon is 3 dx. Particles:
+# particle spacing (m) of the disc, shared with `study`; the horizon is 3 dx unless given
+# (--horizon). Particles:
 # quick 3 487, default 6 357, fine 26 397, paper 119 170 (the paper used 120 000 elements).
 RESOLUTIONS = {"quick": 5e-4, "default": 4e-4, "fine": 2.5e-4, "paper": 1.5e-4}
 
@@ -38,6 +39,37 @@ GAUGE_DISTANCE_M = 0.6
 # material of potentials/ZrB2-SiC.peri, rate-independent G_c (K_IC = 4.68 MPa m^0.5, Eq 3.12)
 BASELINE_MATERIAL = "ZrB2-SiC-static"
 BASELINE_GC = 43.80                  # J/m^2
+
+
+# bar-specimen contacts a run can use (fix shpb/bar contact; doc/fix_shpb_bar.rst): the
+# original penalty on particle centres, or Hertz's line contact on the disc's true surface
+CONTACTS = ("penalty", "hertz")
+
+
+def discretisation_variables(dx: float, horizon: float | None, contact: str) -> dict:
+    """brazil.include's variables of a discretisation: spacing, horizon (None: 3 dx),
+    contact law; checked, so that a bad value fails before any run."""
+    if contact not in CONTACTS:
+        raise PeriShpbError(f"unknown contact '{contact}': use {', '.join(CONTACTS)}")
+    if horizon is not None:
+        if not (math.isfinite(horizon) and 1e-5 <= horizon <= 5e-3):
+            raise PeriShpbError(f"--horizon {horizon:g}: give the horizon in m, between 1e-5 "
+                                "and 5e-3 (the disc is 10 mm across)")
+        if horizon < 1.0 * dx:
+            raise PeriShpbError(f"--horizon {horizon:g} m is below the spacing {dx:g} m: a "
+                                "particle would have no bonds")
+    return dict(dx=dx, horizon=horizon or 0, contact_law=contact)
+
+
+def discretisation_tag(resolution: str, horizon: float | None, contact: str) -> str:
+    """The name of a discretisation's run directory: the resolution, then what differs from
+    the default (horizon 3 dx, penalty contact)."""
+    tag = resolution
+    if horizon is not None:
+        tag += f"-h{horizon * 1e3:g}mm"
+    if contact != "penalty":
+        tag += f"-{contact}"
+    return tag
 
 
 def spacing(resolution: str) -> float:
@@ -159,9 +191,12 @@ def assemble_test(workdir: Path, rate: float | None, stride: int = 5) -> ShpbTes
 
 def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: int,
              duration: float, tmax: float, material: str, quiet: bool,
-             effects: dict | None = None) -> RunResult:
-    variables = dict(dx=dx, rate=rate, amp=amplitude, dur=duration, tmax=tmax,
-                     material=material, include=INCLUDE, **effect_variables(effects or {}, dx))
+             effects: dict | None = None, horizon: float | None = None,
+             contact: str = "penalty") -> RunResult:
+    variables = dict(rate=rate, amp=amplitude, dur=duration, tmax=tmax,
+                     material=material, include=INCLUDE,
+                     **discretisation_variables(dx, horizon, contact),
+                     **effect_variables(effects or {}, dx))
     log, wall = run_deck(DECK, workdir, variables, nranks=nranks,
                          label=f"amplitude {amplitude / 1e6:7.2f} MPa:", total_time=tmax,
                          quiet=quiet)
@@ -192,13 +227,16 @@ def next_amplitude(history: list[RunResult], target: float) -> float:
 def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 1,
              amplitude: float | None = None, duration: float = 100e-6,
              tmax: float | None = None, material: str = "ZrB2-SiC", tolerance: float = 0.02,
-             max_runs: int = 6, quiet: bool = False, effects: dict | None = None) -> RunResult:
+             max_runs: int = 6, quiet: bool = False, effects: dict | None = None,
+             horizon: float | None = None, contact: str = "penalty") -> RunResult:
     """Run the test at `rate`, adjusting the pulse amplitude until the specimen gauge's strain
     rate is within `tolerance` of it; `out` ends up holding the final run in the measured-data
     format plus summary.json, the deck, the log and damage dumps. `effects` ({name: value},
     see EFFECTS) plant model extensions; the law of an rate_gc_* effect replaces the
-    material's."""
+    material's. `horizon` (m; None: 3 spacings) and `contact` (CONTACTS) complete the
+    discretisation."""
     dx = spacing(resolution)
+    discretisation_variables(dx, horizon, contact)
     if rate <= 0:
         raise PeriShpbError("the target strain rate must be positive")
     # failure comes at roughly a strain of 5e-4 in the disc: allow for it and the rise
@@ -210,7 +248,7 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
     history: list[RunResult] = []
     for k in range(max_runs):
         result = run_once(amp, dx, rate, runs_dir / f"run{k + 1}", nranks, duration, tmax,
-                          material, quiet, effects)
+                          material, quiet, effects, horizon, contact)
         history.append(result)
         got = result.summary["strain_rate_per_s"]
         if not quiet:
@@ -226,6 +264,7 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
         if item.is_file():
             shutil.copy(item, target)
     info = dict(best.summary, resolution=resolution, particle_spacing_m=dx,
+                horizon_m=horizon or 3 * dx, contact=contact,
                 particles=best.particles, bonds=best.bonds, pulse_amplitude_Pa=best.amplitude_Pa,
                 pulse_duration_s=duration, target_strain_rate_per_s=rate,
                 effects={n: dict(value=v, unit=EFFECTS[n].unit)
@@ -305,12 +344,14 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
                       material: str = BASELINE_MATERIAL, rate: float | None = None,
                       effects: dict | None = None, quiet: bool = False,
                       tpost: float = 0.0, tmax: float | None = None,
-                      tmin: float = 0.0) -> dict:
+                      tmin: float = 0.0, horizon: float | None = None,
+                      contact: str = "penalty") -> dict:
     """One run of a measured test, driven by its own incident wave: OUT gets the simulated
     test in the measured-data format and comparison.json (features of both, waveform
     residuals). The run stops `tpost` after the disc has failed (but not before `tmin`), or
     `tmax` of specimen time after the pulse reaches it (default: when the pulse is over)."""
     dx = spacing(resolution)
+    discretisation = discretisation_variables(dx, horizon, contact)
     measured_test = load_test(test_dir)
     check_matches_decks(measured_test.setup, str(Path(test_dir) / "test.json"))
     measured = reduce_test(measured_test, ReductionOptions())
@@ -325,7 +366,7 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
     # the table is the wave at the incident gauge: with bar dispersion the specimen gets it
     # dispersed over the gauge distance only (fix shpb/bar pulse_at)
     tmax = time[-1] if tmax is None else min(tmax, time[-1])
-    variables = dict(dx=dx, rate=rate, pulse_file=pulse_file, pulse_table=1, tmax=tmax,
+    variables = dict(**discretisation, rate=rate, pulse_file=pulse_file, pulse_table=1, tmax=tmax,
                      tmin=min(tmin, tmax), tpost=tpost, material=material, include=INCLUDE,
                      pulse_at=measured_test.setup.incident_gauge_distance_m,
                      **effect_variables(effects or {}, dx))
@@ -339,7 +380,8 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
                                "simulated": features(simulated)},
                   "residuals": waveform_residuals(measured, simulated),
                   "strain_rate_of_gc_law_per_s": rate, "material": material,
-                  "effects": effects or {}, "resolution": resolution, "wall_s": wall,
+                  "effects": effects or {}, "resolution": resolution,
+                  "horizon_m": horizon or 3 * dx, "contact": contact, "wall_s": wall,
                   "pulse_duration_s": duration}
     (out / "comparison.json").write_text(json.dumps(comparison, indent=2) + "\n")
     return comparison

@@ -39,7 +39,8 @@ from .data import load_summary
 from .errors import PeriShpbError
 from .lammps import ROOT, run_deck
 from .reduce import summary_dict
-from .simulate import BASELINE_GC, log_counts, reduce_run, spacing
+from .simulate import (BASELINE_GC, discretisation_tag, discretisation_variables, log_counts,
+                       reduce_run, spacing)
 
 DECK_DIR = ROOT / "examples" / "brazil"
 INCLUDE = DECK_DIR / "brazil.include"
@@ -171,13 +172,16 @@ class Run:
 class RunCache:
     """Runs of the study, each in its own directory, reused when already done."""
 
-    def __init__(self, root: Path, resolution: str, ranks: int, progress: Progress):
+    def __init__(self, root: Path, resolution: str, ranks: int, progress: Progress,
+                 horizon: float | None = None, contact: str = "penalty"):
         self.root, self.resolution, self.ranks, self.progress = Path(root), resolution, ranks, \
             progress
         self.dx = spacing(resolution)
+        self.discretisation = discretisation_variables(self.dx, horizon, contact)
+        self.tag = discretisation_tag(resolution, horizon, contact)
 
     def directory(self, rate: float, stage: str, amplitude: float, gc: float) -> Path:
-        return (self.root / "runs" / self.resolution / f"{rate:g}"
+        return (self.root / "runs" / self.tag / f"{rate:g}"
                 / f"{stage}-{fmt(amplitude / 1e6)}MPa-{fmt(gc)}")
 
     def run(self, test: StudyTest, stage: str, amplitude: float, gc: float,
@@ -194,7 +198,8 @@ class RunCache:
         deck, variables = deck_for(test.rate)
         dt = CFL * self.dx / SOUND_SPEED
         tmax = min(PULSE_DURATION_S, 2.0 * time_to_peak_estimate(test) + 15e-6)
-        variables.update(dx=self.dx, amp=amplitude, gc=gc, dur=PULSE_DURATION_S, tmax=tmax,
+        variables.update(**self.discretisation, amp=amplitude, gc=gc, dur=PULSE_DURATION_S,
+                         tmax=tmax,
                          cfl=CFL, ndump=max(1, round(DUMP_INTERVAL_S / dt)) if dumps
                          else 10 ** 9, tpost=POST_FAILURE_S if dumps else 0.0)
         log, wall = run_deck(deck, workdir, variables, nranks=self.ranks, quiet=True)
@@ -400,6 +405,8 @@ class StudyOptions:
     quiet: bool = False
     figures: bool = True
     diagnose: str | None = None      # resolution of a diagnosis of the data (None: none)
+    horizon: float | None = None     # m; None: 3 spacings
+    contact: str = "penalty"         # bar-specimen contact (simulate.CONTACTS)
 
 
 @dataclass
@@ -429,7 +436,8 @@ def diagnose_data(out: Path, tests: list, options: StudyOptions, jobs: int) -> d
     data.mkdir(parents=True, exist_ok=True)
     write_summary(data / "tests.csv", [t.rate for t in tests], [t.peak_MPa for t in tests])
     result = diagnose(data, out / "diagnosis", resolution=options.diagnose, nranks=options.ranks,
-                      jobs=jobs, quiet=options.quiet)
+                      jobs=jobs, quiet=options.quiet, horizon=options.horizon,
+                      contact=options.contact)
     return {key: result[key] for key in ("cause", "parameters", "error_before", "error_after",
                                          "gain", "inertia_share_of_rate_effect", "resolution")} | {
         "reason": result["evidence"]["reason"], "noise": result["evidence"]["noise"],
@@ -449,12 +457,15 @@ def run_study(options: StudyOptions) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     jobs = options.jobs or max(1, (os.cpu_count() or 1) // options.ranks)
     progress = Progress(options.quiet)
-    cache = RunCache(out, options.resolution, options.ranks, progress)
+    cache = RunCache(out, options.resolution, options.ranks, progress, options.horizon,
+                     options.contact)
+    horizon = options.horizon or 3 * dx
     results = [TestResult(t) for t in tests]
     timings = {}
     progress.say(f"study: {len(tests)} tests ({', '.join(t.label for t in tests)} 1/s), "
                  f"resolution {options.resolution} (dx = {dx * 1e3:.3g} mm, horizon "
-                 f"{3 * dx * 1e3:.3g} mm), {jobs} run(s) at a time on {options.ranks} rank(s)"
+                 f"{horizon * 1e3:.3g} mm, contact {options.contact}), {jobs} run(s) at a time "
+                 f"on {options.ranks} rank(s)"
                  f"; output in {out}")
 
     def stage(name, expected, function):

@@ -80,7 +80,7 @@ def fig_peaks(path, tests, baseline, fitted, loo, title):
     _save(fig, path)
 
 
-def fig_gdc(path, tests, inverted_gc, gc_band, law, dx, paper_horizon):
+def fig_gdc(path, tests, inverted_gc, gc_band, law, horizon, paper_horizon):
     plt = _pyplot()
     rates = np.array([t.rate for t in tests])
     grid = np.linspace(0, rates.max() * 1.1, 100)
@@ -95,12 +95,12 @@ def fig_gdc(path, tests, inverted_gc, gc_band, law, dx, paper_horizon):
     ax.fill_between(grid, law(grid) - band, law(grid) + band, color="tab:red", alpha=0.15)
     ax.plot(grid, 27.13 * grid + 43.80, color="k", label=r"paper Eq 4.1 ($\delta$ = "
             f"{paper_horizon * 1e3:.2f} mm)")
-    scale = 3 * dx / paper_horizon
+    scale = horizon / paper_horizon
     ax.plot(grid, scale * (27.13 * grid + 43.80), "k--",
             label=f"Eq 4.1 × δ/δ$_{{paper}}$ = {scale:.2f} (same critical stretch)")
     ax.set_xlabel(r"strain rate (s$^{-1}$)")
     ax.set_ylabel(r"dynamic fracture energy $G_{dc}$ (J/m$^2$)")
-    ax.set_title(f"G_dc against strain rate (horizon {3 * dx * 1e3:.2f} mm)")
+    ax.set_title(f"G_dc against strain rate (horizon {horizon * 1e3:.2f} mm)")
     ax.set_ylim(bottom=0)
     ax.legend(fontsize="small", loc="upper left")
     _save(fig, path)
@@ -234,7 +234,7 @@ def write_report(out: Path, options, results, law, loo_laws, dx, timings, data_l
     baseline = [r.baseline[0] for r in results]
     fitted = [r.fitted for r in results]
     loo = [r.loo for r in results]
-    horizon = 3 * dx
+    horizon = options.horizon or 3 * dx
     scale = horizon / PAPER_HORIZON_M
     sensitivity = []                 # d ln peak / d ln G_c, from each test's inversion runs
     for r in results:
@@ -281,8 +281,8 @@ def write_report(out: Path, options, results, law, loo_laws, dx, timings, data_l
         fig_peaks(out / figure_files["peaks"], tests, baseline, fitted, loo,
                   "Peak splitting stress against strain rate (cf. Figs 7 and 10)")
         figure_files["gdc"] = "figures/fig08_gdc_vs_rate.png"
-        fig_gdc(out / figure_files["gdc"], tests, [i.gc for i in inverted], gc_band, law, dx,
-                PAPER_HORIZON_M)
+        fig_gdc(out / figure_files["gdc"], tests, [i.gc for i in inverted], gc_band, law,
+                horizon, PAPER_HORIZON_M)
         figure_files["stress_time"] = "figures/fig09_stress_time.png"
         fig_stress_time(out / figure_files["stress_time"], tests, reductions)
         k_top = int(np.argmax([t.rate for t in tests]))
@@ -335,6 +335,7 @@ def write_report(out: Path, options, results, law, loo_laws, dx, timings, data_l
 
     study = {
         "resolution": options.resolution, "particle_spacing_m": dx, "horizon_m": horizon,
+        "contact": options.contact,
         "particles": inverted[0].particles, "bonds": inverted[0].bonds,
         "runs": sum(len(r.inversion) + len(r.baseline) + 2 for r in results),
         "tolerances": {"peak": PEAK_TOL, "strain_rate": RATE_TOL},
@@ -428,11 +429,19 @@ def scatter_sentence(rows) -> str:
             "such law, the paper's or this one, can go below.")
 
 
+CONTACT_NOTE = {
+    "penalty": " (a stiff penalty on the particle centres: the load goes to whole lattice rows, "
+               "so the peaks depend on where they fall, doc/fix_shpb_bar.rst)",
+    "hertz": " (Hertz's line contact on the disc's true surface, doc/fix_shpb_bar.rst)"}
+
+
 def markdown(study, tests, timings, law, scale, summaries, gc_baseline, figure_files) -> str:
     rows = study["per_rate"]
     dx, horizon = study["particle_spacing_m"], study["horizon_m"]
     md = [f"# ZrB2-SiC dynamic Brazilian-disc study ({study['resolution']} resolution)", "",
-          f"Particle spacing {dx * 1e3:.3g} mm, horizon {horizon * 1e3:.3g} mm (3 dx), "
+          f"Particle spacing {dx * 1e3:.3g} mm, horizon {horizon * 1e3:.3g} mm "
+          f"({horizon / dx:.3g} dx), bar-specimen contact {study.get('contact', 'penalty')}"
+          f"{CONTACT_NOTE.get(study.get('contact', 'penalty'), '')}, "
           f"{study['particles']} particles and {study['bonds']} bonds in the disc; "
           f"{study['runs']} LAMMPS runs. The paper's horizon is "
           f"{study['eq_4_1']['paper_horizon_m'] * 1e3:.3f} mm (1.01 times the diagonal of "

@@ -210,10 +210,11 @@ void ComputeShpbGauge::init()
     const int d = geom.direction;
     utils::logmesg(lmp,
                    "compute shpb/gauge {}: along {} at ({:.6g}, {:.6g}, {:.6g}), length {:.6g}, "
-                   "width {:.4g}, face {} {}: {:.0f} + {:.0f} particles, reference span {:.6g}\n",
+                   "width {:.4g}, face {} {}: {:.0f} + {:.0f} particles, measured over {:.6g}\n",
                    id, AXIS_NAME[d], geom.center[0], geom.center[1], geom.center[2], geom.length,
                    geom.width, AXIS_NAME[nrm], face_side_name(geom.face),
-                   sums.v[GaugeSums::N_MINUS], sums.v[GaugeSums::N_PLUS], sums.span());
+                   sums.v[GaugeSums::N_MINUS], sums.v[GaugeSums::N_PLUS],
+                   sums.measured_length(geom.length));
   }
 }
 
@@ -283,13 +284,14 @@ double ComputeShpbGauge::compute_scalar()
   GaugeSums sums;
   measure(sums);
   check_slabs(sums);
-  scalar = PeriShpb::gauge_strain(sums.displacement_difference(), sums.span());
+  scalar = sums.strain(geom.length);
   return scalar;
 }
 
 /* ----------------------------------------------------------------------
    1 = strain, 2 = particles in the two end slabs, 3 = displacement difference,
-   4 = reference span the difference is taken over
+   4 = reference length the difference is taken over (L, or the span of the slab centroids
+   where a slab holds one lattice plane)
 ------------------------------------------------------------------------- */
 
 void ComputeShpbGauge::compute_vector()
@@ -298,8 +300,8 @@ void ComputeShpbGauge::compute_vector()
   GaugeSums sums;
   measure(sums);
   check_slabs(sums);
-  vector[0] = PeriShpb::gauge_strain(sums.displacement_difference(), sums.span());
+  vector[0] = sums.strain(geom.length);
   vector[1] = sums.v[GaugeSums::N_MINUS] + sums.v[GaugeSums::N_PLUS];
-  vector[2] = sums.displacement_difference();
-  vector[3] = sums.span();
+  vector[2] = vector[0] * sums.measured_length(geom.length);
+  vector[3] = sums.measured_length(geom.length);
 }

@@ -10,12 +10,15 @@
 #include "shpb_bar_solver.h"
 #include "shpb_dispersion.h"
 #include "shpb_pulse.h"
+#include "shpb_specimen_surface.h"
 
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "modify.h"
+#include "math_const.h"
+#include "memory.h"
 #include "potential_file_reader.h"
 #include "tokenizer.h"
 #include "update.h"
@@ -27,6 +30,7 @@
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
+using MathConst::MY_PI;
 
 static constexpr int NSTATE = 9;    // fix scalars stored in a restart after the bar state
 // with dispersion the pulse starts this fraction of the bar transit time late, leaving room
@@ -38,8 +42,10 @@ static constexpr double DISPERSION_LEAD = 0.05;
 FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), role(INCIDENT), axis(0), side(1), far_end(FAR_FREE), dispersion(0),
     dispersion_diameter(0.0), poisson_dispersion(0.3), pulse_at(-1.0), face0(0.0),
-    face_given(0), center{0.0, 0.0}, center_given(0),
-    stiffness(0.0), stiffness_used(0.0), lead(-1.0), output_each_run(1), geometry_done(0), ff_steps(0), ff_done(0), offset(0.0),
+    face_given(0), center{0.0, 0.0}, center_given(0), law_name("penalty"), law_args{0.0},
+    specimen_youngs(0.0), specimen_poisson(0.25), ramp(0.0), points_per_spacing(4.0),
+    spread(1.5), sector(30.0), force_peak(0.0), width_moment(0.0), width_extent(0.0),
+    lead(-1.0), output_each_run(1), geometry_done(0), ff_steps(0), ff_done(0), offset(0.0),
     force_last(0.0), contact_energy(0.0), ncontact(0.0)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix shpb/bar (incident|transmitted x|y|z)", error);
@@ -59,6 +65,8 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
   std::string pulse_kind;
   std::vector<double> pulse_args;
   std::string pulse_file;
+  int contact_given = 0, surface_given = 0, surface_dim = 0;
+  double surface_args[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, flat_deg = 0.0;
 
   int iarg = 5;
   auto need = [&](int n, const char *what) {
@@ -127,9 +135,87 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
       center_given = 1;
       iarg += 3;
     } else if (key == "stiffness") {
+      // the original keyword: the same as contact penalty K
       need(2, "stiffness");
-      stiffness = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (stiffness <= 0.0) error->all(FLERR, "Fix shpb/bar stiffness must be > 0");
+      if (contact_given)
+        error->all(FLERR, "Fix shpb/bar: give either 'stiffness K' or 'contact ...', not both");
+      law_args = {utils::numeric(FLERR, arg[iarg + 1], false, lmp)};
+      if (law_args[0] <= 0.0) error->all(FLERR, "Fix shpb/bar stiffness must be > 0");
+      contact_given = 1;
+      iarg += 2;
+    } else if (key == "contact") {
+      need(2, "contact");
+      if (contact_given)
+        error->all(FLERR, "Fix shpb/bar: give either 'stiffness K' or 'contact ...', once");
+      law_name = arg[iarg + 1];
+      int nargs = 0;
+      try {
+        nargs = PeriShpb::contact_law_argument_count(law_name);
+      } catch (std::invalid_argument &e) {
+        error->all(FLERR, "Fix shpb/bar contact: {}", e.what());
+      }
+      if (iarg + 2 + nargs > narg)
+        error->all(FLERR, "Fix shpb/bar contact {}: missing argument(s); usage: {}", law_name,
+                   PeriShpb::contact_law_usage(law_name));
+      law_args.clear();
+      for (int k = 0; k < nargs; k++)
+        law_args.push_back(utils::numeric(FLERR, arg[iarg + 2 + k], false, lmp));
+      contact_given = 1;
+      iarg += 2 + nargs;
+    } else if (key == "surface") {
+      need(8, "surface cylinder DIM C1 C2 RADIUS LO HI");
+      if (strcmp(arg[iarg + 1], "cylinder") != 0)
+        error->all(FLERR, "Fix shpb/bar surface: only 'cylinder DIM C1 C2 RADIUS LO HI' (as "
+                          "region cylinder takes them) is known, not '{}'", arg[iarg + 1]);
+      const std::string dim = arg[iarg + 2];
+      if (dim != "x" && dim != "y" && dim != "z")
+        error->all(FLERR, "Fix shpb/bar surface cylinder: the axis must be x, y or z, not '{}'",
+                   dim);
+      surface_dim = dim[0] - 'x';
+      for (int k = 0; k < 5; k++)
+        surface_args[k] = utils::numeric(FLERR, arg[iarg + 3 + k], false, lmp);
+      surface_given = 1;
+      iarg += 8;
+    } else if (key == "flat") {
+      need(2, "flat");
+      flat_deg = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (flat_deg < 0.0 || flat_deg >= 90.0)
+        error->all(FLERR, "Fix shpb/bar flat: the loading angle 2 alpha must be in [0, 90) "
+                          "degrees, got {}", flat_deg);
+      iarg += 2;
+    } else if (key == "specimen") {
+      need(3, "specimen YOUNGS POISSON");
+      specimen_youngs = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      specimen_poisson = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (specimen_youngs <= 0.0 || specimen_poisson <= -1.0 || specimen_poisson >= 0.5)
+        error->all(FLERR, "Fix shpb/bar specimen: Young's modulus must be > 0 (Pa) and "
+                          "Poisson's ratio in (-1, 0.5), got {} {}", specimen_youngs,
+                   specimen_poisson);
+      iarg += 3;
+    } else if (key == "ramp") {
+      need(2, "ramp");
+      ramp = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (ramp <= 0.0) error->all(FLERR, "Fix shpb/bar ramp must be > 0 (m), got {}", ramp);
+      iarg += 2;
+    } else if (key == "points") {
+      need(2, "points");
+      points_per_spacing = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (points_per_spacing < 1.0 || points_per_spacing > 64.0)
+        error->all(FLERR, "Fix shpb/bar points (surface points per particle spacing) must be "
+                          "in [1, 64], got {}", points_per_spacing);
+      iarg += 2;
+    } else if (key == "spread") {
+      need(2, "spread");
+      spread = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (spread < 0.75 || spread > 5.0)
+        error->all(FLERR, "Fix shpb/bar spread (kernel radius in particle spacings) must be in "
+                          "[0.75, 5], got {}", spread);
+      iarg += 2;
+    } else if (key == "sector") {
+      need(2, "sector");
+      sector = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (sector <= 0.0 || sector > 90.0)
+        error->all(FLERR, "Fix shpb/bar sector must be in (0, 90] degrees, got {}", sector);
       iarg += 2;
     } else if (key == "lead") {
       need(2, "lead");
@@ -167,8 +253,9 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     } else {
       error->all(FLERR,
                  "Unknown fix shpb/bar keyword '{}' (known: side file bar length diameter "
-                 "density youngs poisson pulse far_end gauge face center stiffness lead "
-                 "dispersion dispersion_diameter pulse_at output output_each_run)",
+                 "density youngs poisson pulse far_end gauge face center stiffness contact "
+                 "surface flat specimen ramp points spread sector lead dispersion "
+                 "dispersion_diameter pulse_at output output_each_run)",
                  key);
     }
   }
@@ -249,10 +336,36 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "Fix shpb/bar: pulse_at applies to the incident bar, which takes the pulse");
   }
 
+  if (surface_given) {
+    if (surface_dim == axis)
+      error->all(FLERR, "Fix shpb/bar surface cylinder: its axis must be across the bar axis {}",
+                 "xyz"[axis]);
+    try {
+      surface = std::make_unique<PeriShpb::DiscSurface>(
+          surface_dim, surface_args[0], surface_args[1], surface_args[2], surface_args[3],
+          surface_args[4], flat_deg * MY_PI / 180.0);
+    } catch (std::invalid_argument &e) {
+      error->all(FLERR, "Fix shpb/bar surface: {}", e.what());
+    }
+    if (sector * MY_PI / 180.0 <= 0.5 * surface->flat_angle())
+      error->all(FLERR, "Fix shpb/bar: the sector ({} degrees) must reach beyond the flat's "
+                        "half angle ({} degrees)", sector, 0.5 * flat_deg);
+  } else if (flat_deg > 0.0) {
+    error->all(FLERR, "Fix shpb/bar flat: the flats cut the surface, give 'surface cylinder ...'");
+  }
+  if (law_name != "penalty") {
+    if (!surface)
+      error->all(FLERR, "Fix shpb/bar contact {} acts on the specimen's true surface: give "
+                        "'surface cylinder DIM C1 C2 RADIUS LO HI' (the disc's region)", law_name);
+    if (domain->dimension != 3)
+      error->all(FLERR, "Fix shpb/bar contact {} needs a 3d specimen; use contact penalty in "
+                        "2d", law_name);
+  }
+
   scalar_flag = 1;
   extscalar = 0;
   vector_flag = 1;
-  size_vector = 8;
+  size_vector = 10;
   extvector = 0;
   global_freq = 1;
   restart_global = 1;
@@ -344,8 +457,13 @@ void FixShpbBar::build_bar()
     ff_done = (int) extra[4];
     offset = extra[5];
     force_last = extra[6];
-    stiffness_used = (stiffness > 0.0) ? stiffness : extra[7];
+    force_peak = extra[7];
     face_given = center_given = geometry_done = 1;
+    if (extra[8] >= 1.0) restore_contact_points(restart_contact.data(), restart_contact.size());
+    else if (law_name != "penalty")
+      error->all(FLERR, "Fix shpb/bar {}: the restart file predates contact laws on the true "
+                        "surface; only contact penalty can continue from it", id);
+    restart_contact.clear();
     // the gauges live in the bar state: the input must ask for the same ones
     bool same = bar->gauge_count() == (int) gauge_distance.size();
     for (int g = 0; same && g < bar->gauge_count(); g++)
@@ -462,7 +580,10 @@ void FixShpbBar::setup(int /*vflag*/)
     MPI_Allreduce(&hi, &ghi, 1, MPI_DOUBLE, MPI_MAX, world);
     MPI_Allreduce(sum, all, 3, MPI_DOUBLE, MPI_SUM, world);
     if (all[2] == 0.0) error->all(FLERR, "Fix shpb/bar {}: the fix group has no atoms", id);
-    if (!face_given) face0 = (side > 0) ? glo : ghi;
+    // on the true surface's pole for a law on the surface, else on the outermost atom
+    if (!face_given)
+      face0 = (surface && law_name != "penalty") ? surface->pole(axis, side)
+                                                  : ((side > 0) ? glo : ghi);
     if (!center_given) {
       center[0] = all[0] / all[2];
       center[1] = all[1] / all[2];
@@ -471,29 +592,60 @@ void FixShpbBar::setup(int /*vflag*/)
   }
 
   // some specimen atom must lie in front of the face, within the bar's cross-section
-  const double radius = 0.5 * props.diameter;
-  const double face = face_position(bar->end_displacement());
-  double infront = 0.0, mass = 0.0, count = 0.0;
+  {
+    const double face = face_position(bar->end_displacement());
+    const double slack = (surface && law_name != "penalty") ? 0.5 * surface->radius() : 0.0;
+    double infront = 0.0, all_infront;
+    for (int i = 0; i < nlocal; i++)
+      if ((mask[i] & groupbit) && in_cross_section(x[i]) &&
+          side * (x[i][axis] - face) >= -1e-12 * MAX(1.0, fabs(face)) - slack)
+        infront += 1.0;
+    MPI_Allreduce(&infront, &all_infront, 1, MPI_DOUBLE, MPI_SUM, world);
+    if (all_infront == 0.0)
+      error->all(FLERR,
+                 "Fix shpb/bar {}: no specimen atoms in front of the bar face at {} along {} "
+                 "within the bar radius {} of ({}, {})",
+                 id, face, "xyz"[axis], 0.5 * props.diameter, center[0], center[1]);
+  }
+
+  // spacing of the specimen and its density, for the law and the surface points
+  double local[3] = {0.0, 0.0, 0.0}, global[3];
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & groupbit) {
-      if (!in_cross_section(x[i])) continue;
-      if (side * (x[i][axis] - face) >= -1e-12 * MAX(1.0, fabs(face))) infront += 1.0;
-      mass += atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
-      count += 1.0;
+      local[0] += atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+      local[1] += atom->peri_flag ? atom->vfrac[i] : 0.0;
+      local[2] += 1.0;
     }
-  double local[3] = {infront, mass, count}, global[3];
   MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, world);
-  if (global[0] == 0.0)
-    error->all(FLERR,
-               "Fix shpb/bar {}: no specimen atoms in front of the bar face at {} along {} "
-               "within the bar radius {} of ({}, {})",
-               id, face, "xyz"[axis], radius, center[0], center[1]);
+  // vfrac is the particle volume
+  const double spacing = global[1] > 0.0 ? std::cbrt(global[1] / global[2]) : 0.0;
 
-  if (stiffness_used == 0.0) {
-    // as stiff as the specimen allows without limiting its time step: omega dt = 0.32 for a
-    // particle on the penalty spring (mass density rho, force density K per penetration)
-    const double density = global[1] / global[2];
-    stiffness_used = (stiffness > 0.0) ? stiffness : 0.1 * density / (update->dt * update->dt);
+  if (!law) {
+    try {
+      law = PeriShpb::create_contact_law(law_name, law_args, contact_setting(spacing));
+    } catch (std::invalid_argument &e) {
+      error->all(FLERR, "Fix shpb/bar {}: {}", id, e.what());
+    }
+    if (law->support() == PeriShpb::ContactSupport::TrueSurface && !atom->peri_flag)
+      error->all(FLERR, "Fix shpb/bar contact {} needs atom_style peri (particle volumes)",
+                 law_name);
+    if (!restart_law.empty()) {
+      // a continued run must go on with the law it started with
+      std::vector<double> coeff = law->coefficients();
+      bool same = restart_law == law_name && restart_coeff.size() == coeff.size();
+      for (size_t k = 0; same && k < coeff.size(); k++)
+        same = fabs(coeff[k] - restart_coeff[k]) <= 1e-12 * fabs(coeff[k]);
+      if (!same)
+        error->all(FLERR, "Fix shpb/bar {}: the restart file holds contact {} with other "
+                          "coefficients than the input's contact {}; give the same contact",
+                   id, restart_law, law_name);
+    }
+    if (comm->me == 0) utils::logmesg(lmp, "fix shpb/bar {}: contact {}\n", id, law->summary());
+  }
+  if (point_ref.empty()) {
+    if (atom->map_style == Atom::MAP_NONE)
+      error->all(FLERR, "Fix shpb/bar needs an atom map (atom_modify map array or hash)");
+    build_contact_points(spacing);
   }
 
   if (!ff_done) {
@@ -516,101 +668,290 @@ void FixShpbBar::setup(int /*vflag*/)
     }
   }
 
-  // contact forces of the current configuration (the bar is not advanced in set-up)
-  double totals[3];
-  apply_contact(side * face, totals);
-  contact_energy = totals[1];
-  ncontact = totals[2];
+  // contact forces of the current configuration at the current face (the bar is not
+  // advanced in set-up)
+  const double s_face = side * face_position(bar->end_displacement());
+  locate_points(s_face);
+  apply_contact(-1.0);
+}
+
+/* ----------------------------------------------------------------------
+   what a contact law may take from the test
+------------------------------------------------------------------------- */
+
+PeriShpb::ContactSetting FixShpbBar::contact_setting(double spacing) const
+{
+  PeriShpb::ContactSetting setting;
+  setting.bar_youngs = props.youngs;
+  setting.bar_poisson = props.poisson;
+  setting.specimen_youngs = specimen_youngs;
+  setting.specimen_poisson = specimen_poisson;
+  setting.surface_radius = surface ? surface->radius() : 0.0;
+  setting.spacing = spacing;
+  setting.time_step = update->dt;
+  setting.ramp = ramp;
+  // PERI stores mass density as the per-atom mass
+  double mass = 0.0, count = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) {
+      mass += atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+      count += 1.0;
+    }
+  double local[2] = {mass, count}, global[2];
+  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, world);
+  setting.density = global[1] > 0.0 ? global[0] / global[1] : 0.0;
+  return setting;
+}
+
+int FixShpbBar::transverse_axis() const
+{
+  // across the bar in the disc's plane; without a surface, the second transverse axis (x
+  // for bars along y, as in the decks)
+  if (surface) return 3 - surface->axis() - axis;
+  int t1, t2;
+  transverse_axes(t1, t2);
+  return t2;
+}
+
+/* ----------------------------------------------------------------------
+   The contact points, once, from the configuration at the first set-up (the reference):
+   - particle centres (penalty): every group atom in the bar's cross-section within half the
+     specimen's extent of the face, carried by itself, measure its volume;
+   - true surface: points of the surface facing the bar, each carried by the atoms within
+     `spread` spacings of it with Wendland weights normalised to 1, measure its projected
+     area. The list is gathered so that every rank holds all of it in the same order (by
+     point, then tag): the contact force is then independent of the decomposition.
+------------------------------------------------------------------------- */
+
+void FixShpbBar::build_contact_points(double spacing)
+{
+  double **x = atom->x;
+  int *mask = atom->mask;
+  tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const int t_axis = transverse_axis();
+  // entries (point, tag, weight, reference coordinate, volume, transverse coordinate)
+  std::vector<double> mine;
+  std::vector<PeriShpb::SurfaceSample> samples;
+
+  if (law->support() == PeriShpb::ContactSupport::ParticleCentres) {
+    double lo = 1e300, hi = -1e300;
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & groupbit) {
+        lo = MIN(lo, x[i][axis]);
+        hi = MAX(hi, x[i][axis]);
+      }
+    double glo, ghi;
+    MPI_Allreduce(&lo, &glo, 1, MPI_DOUBLE, MPI_MIN, world);
+    MPI_Allreduce(&hi, &ghi, 1, MPI_DOUBLE, MPI_MAX, world);
+    const double window = 0.5 * (ghi - glo);
+    for (int i = 0; i < nlocal; i++)
+      if ((mask[i] & groupbit) && in_cross_section(x[i]) &&
+          side * (x[i][axis] - face0) <= window) {
+        const double vol = atom->peri_flag ? atom->vfrac[i] : 1.0;
+        mine.insert(mine.end(), {(double) tag[i], (double) tag[i], 1.0, x[i][axis], vol,
+                                 x[i][t_axis] - center[t_axis == (axis + 1) % 3 ? 0 : 1]});
+      }
+  } else {
+    if (!(spacing > 0.0)) error->all(FLERR, "Fix shpb/bar {}: the specimen has no volume", id);
+    samples = surface->facing(axis, side, sector * MY_PI / 180.0, spacing / points_per_spacing);
+    const double support = spread * spacing;
+    // only atoms near the sampled part of the surface can carry a point
+    double blo[3] = {1e300, 1e300, 1e300}, bhi[3] = {-1e300, -1e300, -1e300};
+    for (const auto &p : samples)
+      for (int d = 0; d < 3; d++) {
+        blo[d] = MIN(blo[d], p.position[d] - support);
+        bhi[d] = MAX(bhi[d], p.position[d] + support);
+      }
+    std::vector<int> near;
+    for (int i = 0; i < nlocal; i++)
+      if ((mask[i] & groupbit) && x[i][0] >= blo[0] && x[i][0] <= bhi[0] &&
+          x[i][1] >= blo[1] && x[i][1] <= bhi[1] && x[i][2] >= blo[2] && x[i][2] <= bhi[2])
+        near.push_back(i);
+    for (size_t p = 0; p < samples.size(); p++)
+      for (int i : near) {
+        const double dx = x[i][0] - samples[p].position[0], dy = x[i][1] - samples[p].position[1],
+                     dz = x[i][2] - samples[p].position[2];
+        const double w = PeriShpb::spread_weight(sqrt(dx * dx + dy * dy + dz * dz), support);
+        if (w > 0.0)
+          mine.insert(mine.end(), {(double) p, (double) tag[i], w, x[i][axis], atom->vfrac[i],
+                                   samples[p].transverse});
+      }
+  }
+
+  // gather every rank's entries on every rank
+  constexpr int W = 6;
+  int nmine = (int) mine.size();
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Allgather(&nmine, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int r = 1; r < comm->nprocs; r++) displs[r] = displs[r - 1] + counts[r - 1];
+  std::vector<double> all(displs.back() + counts.back());
+  MPI_Allgatherv(mine.data(), nmine, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+                 MPI_DOUBLE, world);
+  const size_t nentries = all.size() / W;
+  std::vector<size_t> order(nentries);
+  for (size_t e = 0; e < nentries; e++) order[e] = e;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return all[W * a] < all[W * b] || (all[W * a] == all[W * b] && all[W * a + 1] < all[W * b + 1]);
+  });
+
+  point_ref.clear();
+  point_measure.clear();
+  point_transverse.clear();
+  owner_start.assign(1, 0);
+  owner_tag.clear();
+  owner_weight.clear();
+  owner_ref.clear();
+  owner_volume.clear();
+  long dropped = 0;
+  for (size_t k = 0; k < nentries;) {
+    const double key = all[W * order[k]];
+    size_t end = k;
+    double wsum = 0.0;
+    while (end < nentries && all[W * order[end]] == key) wsum += all[W * order[end++] + 2];
+    if (wsum > 0.0) {
+      for (size_t m = k; m < end; m++) {
+        const double *e = &all[W * order[m]];
+        owner_tag.push_back((tagint) e[1]);
+        owner_weight.push_back(e[2] / wsum);
+        owner_ref.push_back(e[3]);
+        owner_volume.push_back(e[4]);
+      }
+      owner_start.push_back((long) owner_tag.size());
+      if (samples.empty()) {
+        const double *e = &all[W * order[k]];
+        point_ref.push_back(e[3]);
+        point_measure.push_back(e[4]);
+        point_transverse.push_back(e[5]);
+      } else {
+        const auto &p = samples[(size_t) key];
+        point_ref.push_back(p.position[axis]);
+        point_measure.push_back(p.area);
+        point_transverse.push_back(p.transverse);
+      }
+    }
+    k = end;
+  }
+  if (!samples.empty()) dropped = (long) samples.size() - (long) point_ref.size();
+  if (point_ref.empty())
+    error->all(FLERR, "Fix shpb/bar {}: no specimen atoms can take the contact (check the "
+                      "surface, the face and the bar's cross-section)", id);
+  if (comm->me == 0)
+    utils::logmesg(lmp, "fix shpb/bar {}: {} contact points carried by {} atom entries{}\n", id,
+                   point_ref.size(), owner_tag.size(),
+                   dropped ? fmt::format(" ({} surface points with no atom within {} m "
+                                         "dropped)", dropped, spread * spacing)
+                           : std::string());
+  point_disp.assign(point_ref.size(), 0.0);
+  point_gap.assign(point_ref.size(), 0.0);
+}
+
+/* ----------------------------------------------------------------------
+   every point's gap at the face position s_free (along side), from the displacement of its
+   owners; the one global reduction of a step
+------------------------------------------------------------------------- */
+
+void FixShpbBar::locate_points(double s_free)
+{
+  double **x = atom->x;
+  const int nlocal = atom->nlocal;
+  const size_t npoints = point_ref.size();
+  std::fill(point_disp.begin(), point_disp.end(), 0.0);
+  for (size_t p = 0; p < npoints; p++)
+    for (long e = owner_start[p]; e < owner_start[p + 1]; e++) {
+      const int i = atom->map(owner_tag[e]);
+      if (i >= 0 && i < nlocal) point_disp[p] += owner_weight[e] * (x[i][axis] - owner_ref[e]);
+    }
+  MPI_Allreduce(MPI_IN_PLACE, point_disp.data(), (int) npoints, MPI_DOUBLE, MPI_SUM, world);
+  for (size_t p = 0; p < npoints; p++)
+    point_gap[p] = s_free - side * (point_ref[p] + point_disp[p]);
 }
 
 /* ----------------------------------------------------------------------
    contact and bar step solved together (implicit in the bar): the end moves as
-   u = u* - c F with c = dt/(2Z), and the penalty force is affine in the face position
-   over the contact set, so F follows in closed form; stable for any contact stiffness
+   u = u* - c F with c = dt/(2Z), so every point's penetration is g_free - c F and F is the
+   root of F = sum measure q(g_free - c F), the same on every rank; stable for any law
 ------------------------------------------------------------------------- */
 
 void FixShpbBar::post_force(int /*vflag*/)
 {
-  double **x = atom->x;
-  int *mask = atom->mask;
-  double *vfrac = atom->vfrac;
-  const int nlocal = atom->nlocal;
-  const int peri = atom->peri_flag;
   const double dt = update->dt;
-  const double k = stiffness_used;
-
-  // trapezoidal end displacement: u_new = u_star - compliance * F
   const double v_free = bar->predicted_end_velocity(0.0);
   const double u_star = bar->end_displacement() + 0.5 * dt * (bar->end_velocity() + v_free);
   const double compliance = 0.5 * dt / bar->impedance();
+  const double s_free = side * face0 + u_star;
+  locate_points(s_free);
 
-  // The contact set depends on the face and the face on the force: start from the face the
-  // last force predicts and repeat until the set no longer changes (one or two passes; a
-  // stiff contact needs them, as its penetration is of the order of compliance * force).
-  // Along side, an atom's penetration is s_face - s_i.
-  const double s_face0 = side * face0;
-  double s_face = s_face0 + u_star - compliance * force_last;
-  double previous[3] = {-1.0, 0.0, 0.0};
-  for (int iter = 0; iter < 20; iter++) {
-    double local[3] = {0.0, 0.0, 0.0};    // sum of V_i, of V_i s_i, and the count
-    for (int i = 0; i < nlocal; i++)
-      if (mask[i] & groupbit) {
-        if (!in_cross_section(x[i])) continue;
-        const double s_i = side * x[i][axis];
-        if (s_face - s_i <= 0.0) continue;
-        const double vol = peri ? vfrac[i] : 1.0;
-        local[0] += vol;
-        local[1] += vol * s_i;
-        local[2] += 1.0;
-      }
-    double sums[3];
-    MPI_Allreduce(local, sums, 3, MPI_DOUBLE, MPI_SUM, world);
-    MPI_Bcast(sums, 3, MPI_DOUBLE, 0, world);
-    // F = k (S (s_face0 + u) - Q) with u = u_star - compliance F
-    const double force_linear =
-        k * (sums[0] * (s_face0 + u_star) - sums[1]) / (1.0 + k * sums[0] * compliance);
-    s_face = s_face0 + u_star - compliance * MAX(force_linear, 0.0);
-    if (sums[2] == previous[2] && sums[0] == previous[0] && sums[1] == previous[1]) break;
-    for (int m = 0; m < 3; m++) previous[m] = sums[m];
+  std::vector<double> measure, gap;
+  for (size_t p = 0; p < point_gap.size(); p++)
+    if (point_gap[p] > 0.0) {
+      measure.push_back(point_measure[p]);
+      gap.push_back(point_gap[p]);
+    }
+  double force = 0.0;
+  try {
+    force = PeriShpb::solve_contact_force(*law, measure, gap, compliance, force_last);
+  } catch (std::invalid_argument &e) {
+    error->one(FLERR, "Fix shpb/bar {}: {}", id, e.what());
   }
-
-  double totals[3];
-  apply_contact(s_face, totals);
-  force_last = totals[0];
-  contact_energy = totals[1];
-  ncontact = totals[2];
+  // rank 0's force drives every rank's copy of the bar, bit for bit
+  MPI_Bcast(&force, 1, MPI_DOUBLE, 0, world);
+  apply_contact(force);
+  force_last = force;
   bar->step(force_last);
 }
 
 /* ----------------------------------------------------------------------
-   penalty force on every group atom of the bar's cross-section past the face (s_face is
-   the face position times side); totals = force on the bar (the sum of what the atoms got:
-   PERI forces are force densities, so an atom pushes with K pen V), penalty energy,
-   atoms in contact, the same on every rank bit for bit so that every rank's bar stays
-   identical
+   the traction of every point in contact onto its owners (a PERI force is a force density:
+   the share w measure q / V); with force < 0 (set-up) the face is where it is (compliance
+   0). Energy (as energy density, the LAMMPS PERI convention), points in contact, the loaded
+   half-widths and, on rank 0, the points at the largest force follow from the global point
+   list alone, with no further communication.
 ------------------------------------------------------------------------- */
 
-void FixShpbBar::apply_contact(double s_face, double *totals)
+void FixShpbBar::apply_contact(double force)
 {
-  double **x = atom->x;
   double **f = atom->f;
-  int *mask = atom->mask;
-  double *vfrac = atom->vfrac;
-  const int peri = atom->peri_flag;
-  const double k = stiffness_used;
-  double local[3] = {0.0, 0.0, 0.0};
-  for (int i = 0; i < atom->nlocal; i++)
-    if ((mask[i] & groupbit) && in_cross_section(x[i])) {
-      const double pen = s_face - side * x[i][axis];
-      if (pen <= 0.0) continue;
-      const double fdens = k * pen;
-      f[i][axis] += side * fdens;
-      local[0] += fdens * (peri ? vfrac[i] : 1.0);
-      local[1] += 0.5 * fdens * pen;
-      local[2] += 1.0;
+  const int nlocal = atom->nlocal;
+  const double shift = force > 0.0 ? 0.5 * update->dt / bar->impedance() * force : 0.0;
+  double energy = 0.0, count = 0.0, load = 0.0, mean = 0.0, second = 0.0;
+  double tmin = 1e300, tmax = -1e300;
+  for (size_t p = 0; p < point_gap.size(); p++) {
+    const double g = point_gap[p] - shift;
+    if (g <= 0.0) continue;
+    const double share = point_measure[p] * law->traction(g);
+    const double w = point_measure[p] * law->energy(g);
+    for (long e = owner_start[p]; e < owner_start[p + 1]; e++) {
+      energy += owner_weight[e] * w / owner_volume[e];
+      const int i = atom->map(owner_tag[e]);
+      if (i >= 0 && i < nlocal) f[i][axis] += side * owner_weight[e] * share / owner_volume[e];
     }
-  MPI_Allreduce(local, totals, 3, MPI_DOUBLE, MPI_SUM, world);
-  MPI_Bcast(totals, 3, MPI_DOUBLE, 0, world);
+    count += 1.0;
+    const double t = point_transverse[p];
+    load += share;
+    mean += share * t;
+    second += share * t * t;
+    tmin = MIN(tmin, t);
+    tmax = MAX(tmax, t);
+  }
+  contact_energy = energy;
+  ncontact = count;
+  if (load > 0.0) {
+    mean /= load;
+    // an elliptical (Hertz) pressure has <(t - mean)^2> = a^2 / 4
+    width_moment = 2.0 * sqrt(MAX(second / load - mean * mean, 0.0));
+    width_extent = 0.5 * (tmax - tmin);
+  } else {
+    width_moment = width_extent = 0.0;
+  }
+  if (force > force_peak) {
+    force_peak = force;
+    if (comm->me == 0) {
+      peak_penetration.assign(point_gap.size(), 0.0);
+      for (size_t p = 0; p < point_gap.size(); p++)
+        peak_penetration[p] = MAX(point_gap[p] - shift, 0.0);
+    }
+  }
 }
 
 bool FixShpbBar::in_cross_section(const double *xi) const
@@ -631,7 +972,9 @@ double FixShpbBar::compute_scalar()
 /* ----------------------------------------------------------------------
    1 gauge strain (first gauge), 2 interface force (N, compressive > 0), 3 end
    displacement and 4 end velocity (towards the specimen), 5 energy in the bar (J),
-   6 bar clock (s), 7 face position, 8 particles in contact
+   6 bar clock (s), 7 face position, 8 contact points in contact (particles for penalty),
+   9 loaded half-width from the second moment of the load (2 sqrt(<t^2>), Hertz's a for an
+   elliptical pressure), 10 loaded half-width from the extent of the points in contact
 ------------------------------------------------------------------------- */
 
 double FixShpbBar::compute_vector(int n)
@@ -651,8 +994,12 @@ double FixShpbBar::compute_vector(int n)
       return bar->time();
     case 6:
       return face_position(bar->end_displacement());
-    default:
+    case 7:
       return ncontact;
+    case 8:
+      return width_moment;
+    default:
+      return width_extent;
   }
 }
 
@@ -671,6 +1018,13 @@ void FixShpbBar::post_run()
 
 int FixShpbBar::modify_param(int narg, char **arg)
 {
+  if (narg >= 1 && strcmp(arg[0], "write_contact") == 0) {
+    if (narg < 2) error->all(FLERR, "Fix_modify {} write_contact FILE: give the file", id);
+    if (point_ref.empty())
+      error->all(FLERR, "Fix_modify {} write_contact: no run yet, no contact points", id);
+    write_contact(arg[1]);
+    return 2;
+  }
   if (narg < 1 || strcmp(arg[0], "write_output") != 0) return 0;
   if (output_file.empty())
     error->all(FLERR, "Fix_modify {} write_output: fix shpb/bar has no output file (keyword "
@@ -679,6 +1033,35 @@ int FixShpbBar::modify_param(int narg, char **arg)
     error->all(FLERR, "Fix_modify {} write_output: no run yet, the bar has no record", id);
   write_gauges();
   return 1;
+}
+
+/* ----------------------------------------------------------------------
+   fix_modify ID write_contact FILE: every contact point with its traction at the largest
+   contact force so far (the contact pressure distribution at the peak) and now
+------------------------------------------------------------------------- */
+
+void FixShpbBar::write_contact(const std::string &file) const
+{
+  if (comm->me != 0) return;
+  FILE *fp = fopen(file.c_str(), "w");
+  if (!fp)
+    error->one(FLERR, "Fix shpb/bar cannot write contact file {}: {}", file,
+               utils::getsyserror());
+  const double shift = force_last > 0.0 ? 0.5 * update->dt / bar->impedance() * force_last : 0.0;
+  fmt::print(fp, "# fix shpb/bar {}: contact {}\n# largest contact force {:.12g} N; force now "
+                 "{:.12g} N\n# transverse: across the bar in the disc plane, from the bar axis "
+                 "(m); measure: projected area (m^2; volume for particle centres)\n"
+                 "transverse_m,reference_m,measure,penetration_at_peak_m,traction_at_peak,"
+                 "penetration_now_m,traction_now\n",
+             id, law->summary(), force_peak, force_last);
+  for (size_t p = 0; p < point_ref.size(); p++) {
+    const double gp = p < peak_penetration.size() ? peak_penetration[p] : 0.0;
+    const double gn = MAX(point_gap[p] - shift, 0.0);
+    fmt::print(fp, "{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}\n",
+               point_transverse[p], point_ref[p], point_measure[p], gp, law->traction(gp), gn,
+               law->traction(gn));
+  }
+  fclose(fp);
 }
 
 /* ----------------------------------------------------------------------
@@ -794,9 +1177,14 @@ void FixShpbBar::write_restart(FILE *fp)
   std::vector<double> record;
   record.push_back((double) state.size());
   record.insert(record.end(), state.begin(), state.end());
-  const double extra[NSTATE] = {face0,   center[0],  center[1],      (double) ff_steps,
-                                (double) ff_done, offset, force_last, stiffness_used, 0.0};
+  // the last entry is the version of the contact section that follows (1: named law and
+  // its contact points)
+  const double extra[NSTATE] = {face0,   center[0],  center[1],  (double) ff_steps,
+                                (double) ff_done, offset, force_last, force_peak, 1.0};
   record.insert(record.end(), extra, extra + NSTATE);
+  const std::vector<double> contact = pack_contact();
+  record.push_back((double) contact.size());
+  record.insert(record.end(), contact.begin(), contact.end());
   int size = (int) (record.size() * sizeof(double));
   fwrite(&size, sizeof(int), 1, fp);
   fwrite(record.data(), sizeof(double), record.size(), fp);
@@ -807,5 +1195,72 @@ void FixShpbBar::restart(char *buf)
   auto list = (double *) buf;
   const size_t nbar = (size_t) list[0];
   restart_state.assign(list + 1, list + 1 + nbar + NSTATE);
+  restart_contact.clear();
+  if (list[nbar + NSTATE] >= 1.0) {
+    const double *contact = list + 1 + nbar + NSTATE;
+    restart_contact.assign(contact + 1, contact + 1 + (size_t) contact[0]);
+  }
   bar.reset();
+}
+
+/* ----------------------------------------------------------------------
+   the contact section of a restart record: the law by name, its coefficients, and the
+   contact points with their owners
+------------------------------------------------------------------------- */
+
+std::vector<double> FixShpbBar::pack_contact() const
+{
+  std::vector<double> out;
+  const std::string name = law ? law->name() : law_name;
+  out.push_back((double) name.size());
+  for (char c : name) out.push_back((double) (unsigned char) c);
+  const std::vector<double> coeff = law ? law->coefficients() : std::vector<double>();
+  out.push_back((double) coeff.size());
+  out.insert(out.end(), coeff.begin(), coeff.end());
+  const size_t np = point_ref.size();
+  out.push_back((double) np);
+  for (const auto *v : {&point_ref, &point_measure, &point_transverse})
+    out.insert(out.end(), v->begin(), v->end());
+  for (size_t p = 0; p <= np; p++) out.push_back((double) owner_start[p]);
+  for (tagint t : owner_tag) out.push_back((double) t);
+  for (const auto *v : {&owner_weight, &owner_ref, &owner_volume})
+    out.insert(out.end(), v->begin(), v->end());
+  return out;
+}
+
+void FixShpbBar::restore_contact_points(const double *r, size_t n)
+{
+  size_t k = 0;
+  auto next = [&]() {
+    if (k >= n) error->all(FLERR, "Fix shpb/bar {}: the restart file's contact record is "
+                                  "truncated", id);
+    return r[k++];
+  };
+  const size_t nname = (size_t) next();
+  restart_law.clear();
+  for (size_t c = 0; c < nname; c++) restart_law.push_back((char) next());
+  const size_t ncoeff = (size_t) next();
+  restart_coeff.resize(ncoeff);
+  for (auto &c : restart_coeff) c = next();
+  if (restart_law != law_name)
+    error->all(FLERR, "Fix shpb/bar {}: the restart file holds contact {}, the input asks for "
+                      "contact {}; give the same contact", id, restart_law, law_name);
+  const size_t np = (size_t) next();
+  point_ref.resize(np);
+  point_measure.resize(np);
+  point_transverse.resize(np);
+  for (auto *v : {&point_ref, &point_measure, &point_transverse})
+    for (auto &value : *v) value = next();
+  owner_start.resize(np + 1);
+  for (auto &value : owner_start) value = (long) next();
+  const size_t nowner = (size_t) owner_start[np];
+  owner_tag.resize(nowner);
+  for (auto &t : owner_tag) t = (tagint) next();
+  owner_weight.resize(nowner);
+  owner_ref.resize(nowner);
+  owner_volume.resize(nowner);
+  for (auto *v : {&owner_weight, &owner_ref, &owner_volume})
+    for (auto &value : *v) value = next();
+  point_disp.assign(np, 0.0);
+  point_gap.assign(np, 0.0);
 }

@@ -14,6 +14,7 @@ FixStyle(shpb/bar,FixShpbBar);
 #include "fix.h"
 
 #include "shpb_bar_properties.h"
+#include "shpb_contact_law.h"
 
 #include <memory>
 #include <string>
@@ -21,13 +22,16 @@ FixStyle(shpb/bar,FixShpbBar);
 
 namespace PeriShpb {
 class BarSolver;
+class DiscSurface;
 class Pulse;
 }    // namespace PeriShpb
 
 namespace LAMMPS_NS {
 
 // One elastic Hopkinson bar (incident or transmitted) as an exact 1D wave field, pressed
-// against the specimen atoms of the fix group through a penalty contact on its end face.
+// against the specimen atoms of the fix group through a contact law on its end face (a
+// named sub-model, shpb_contact_laws.def): on particle centres (penalty) or on points of
+// the specimen's true surface, each carried by the particles around it.
 class FixShpbBar : public Fix {
  public:
   FixShpbBar(class LAMMPS *, int, char **);
@@ -70,8 +74,26 @@ class FixShpbBar : public Fix {
   int face_given;
   double center[2];      // bar axis position in the two transverse coordinates
   int center_given;
-  double stiffness;      // contact force density per penetration (0: automatic)
-  double stiffness_used;
+  // the contact law: its name and arguments as given, the law resolved at the first set-up
+  std::string law_name;
+  std::vector<double> law_args;
+  std::unique_ptr<PeriShpb::ContactLaw> law;
+  std::unique_ptr<PeriShpb::DiscSurface> surface;    // the true surface, if given
+  double specimen_youngs, specimen_poisson;
+  double ramp;              // on/off ramp of the law (m; 0: the law's default)
+  double points_per_spacing, spread, sector;
+  // Contact points, the same list on every rank: reference coordinate along the axis, the
+  // measure a traction acts on (projected area, or volume for particle centres), the
+  // in-plane coordinate across the axis; each carried by owners (CSR: atom tag, weight
+  // summing to 1 per point, the owner's reference coordinate along the axis, its volume).
+  std::vector<double> point_ref, point_measure, point_transverse;
+  std::vector<long> owner_start;
+  std::vector<tagint> owner_tag;
+  std::vector<double> owner_weight, owner_ref, owner_volume;
+  std::vector<double> point_disp, point_gap;    // work arrays of a step
+  std::vector<double> peak_penetration;         // rank 0: the points at the largest force
+  double force_peak;
+  double width_moment, width_extent;            // loaded half-widths at the last step
   double lead;           // fast-forward stops this far ahead of the specimen end
   std::string output_file;
   int output_each_run;    // write output_file after every run (else on fix_modify write_output)
@@ -84,6 +106,9 @@ class FixShpbBar : public Fix {
   double contact_energy; // penalty energy, as energy density (LAMMPS PERI convention)
   double ncontact;
   std::vector<double> restart_state;
+  std::vector<double> restart_contact;    // the contact section of a restart record
+  std::string restart_law;                // the law it names, and its coefficients
+  std::vector<double> restart_coeff;
 
   void build_bar();
   double face_position(double end_displacement) const;
@@ -97,7 +122,14 @@ class FixShpbBar : public Fix {
   {
     return 0.5 * (dispersion_diameter > 0.0 ? dispersion_diameter : props.diameter);
   }
-  void apply_contact(double, double *);
+  void build_contact_points(double spacing);
+  void restore_contact_points(const double *record, size_t n);
+  std::vector<double> pack_contact() const;
+  void locate_points(double s_free);
+  void apply_contact(double force);
+  void write_contact(const std::string &file) const;
+  PeriShpb::ContactSetting contact_setting(double spacing) const;
+  int transverse_axis() const;
 };
 
 }    // namespace LAMMPS_NS

@@ -75,24 +75,25 @@ inline int gauge_slabs(const GaugeGeometry &g, const double *x0)
 
 // Per-slab sums a rank accumulates and MPI_Allreduce adds up: index 0 = the slab at c_d - L/2,
 // 1 = the slab at c_d + L/2. Laid out as one array of doubles so that one reduction does it.
+// Besides the means, each slab's sums of xi^2 and u xi give the least-squares line u(xi)
+// through its particles, so that the displacement can be read at the gauge end itself.
 struct GaugeSums {
-  enum { U_MINUS, U_PLUS, X0_MINUS, X0_PLUS, N_MINUS, N_PLUS, SIZE };
-  double v[SIZE] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  enum { U_MINUS, U_PLUS, X0_MINUS, X0_PLUS, N_MINUS, N_PLUS, XX_MINUS, XX_PLUS, UX_MINUS, UX_PLUS,
+         SIZE };
+  double v[SIZE] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 
   // Add a particle of reference coordinate xi_d = x0_d - c_d (relative to the gauge centre,
   // so that the span keeps its digits far from the origin) and displacement u_d.
   void add(int slabs, double xi_d, double u_d)
   {
-    if (slabs & 1) {
-      v[U_MINUS] += u_d;
-      v[X0_MINUS] += xi_d;
-      v[N_MINUS] += 1.0;
-    }
-    if (slabs & 2) {
-      v[U_PLUS] += u_d;
-      v[X0_PLUS] += xi_d;
-      v[N_PLUS] += 1.0;
-    }
+    for (int k = 0; k < 2; k++)
+      if (slabs & (1 << k)) {
+        v[U_MINUS + k] += u_d;
+        v[X0_MINUS + k] += xi_d;
+        v[N_MINUS + k] += 1.0;
+        v[XX_MINUS + k] += xi_d * xi_d;
+        v[UX_MINUS + k] += u_d * xi_d;
+      }
   }
   bool complete() const { return v[N_MINUS] > 0.0 && v[N_PLUS] > 0.0; }
   // mean u_d at c + L/2 minus mean u_d at c - L/2
@@ -100,6 +101,39 @@ struct GaugeSums {
   // reference distance between the centroids of the two slabs along d: the length over which
   // the displacement difference is measured; L when the slabs are symmetric about c_d +- L/2
   double span() const { return v[X0_PLUS] / v[N_PLUS] - v[X0_MINUS] / v[N_MINUS]; }
+
+  // The displacement of slab k (0: minus, 1: plus) at reference coordinate xi on its
+  // least-squares line; false if its particles do not spread along d (one lattice plane):
+  // then only the slab's mean is known.
+  bool displacement_at(int k, double xi, double &u) const
+  {
+    const double n = v[N_MINUS + k], sx = v[X0_MINUS + k], sxx = v[XX_MINUS + k];
+    const double su = v[U_MINUS + k], sux = v[UX_MINUS + k];
+    const double spread = n * sxx - sx * sx;    // n^2 times the variance of xi
+    if (!(n > 1.0) || !(spread > 1e-12 * n * sxx)) return false;
+    const double slope = (n * sux - sx * su) / spread;
+    u = su / n + slope * (xi - sx / n);
+    return true;
+  }
+
+  // Strain of a gauge of length L: the displacements read at the gauge ends +-L/2 from each
+  // slab's line, so that the reading does not depend on where the lattice planes fall
+  // relative to the ends; where a slab holds one plane only, its mean over the span of the
+  // slab centroids (the reading of a lattice-aligned gauge).
+  double strain(double length) const
+  {
+    double minus, plus;
+    if (displacement_at(0, -0.5 * length, minus) && displacement_at(1, 0.5 * length, plus))
+      return (plus - minus) / length;
+    return displacement_difference() / span();
+  }
+  // the length the strain is measured over: L, or the span of the slab centroids
+  double measured_length(double length) const
+  {
+    double u;
+    return displacement_at(0, -0.5 * length, u) && displacement_at(1, 0.5 * length, u) ? length
+                                                                                      : span();
+  }
 };
 
 // Engineering strain of the gauge: displacement difference over the reference span.

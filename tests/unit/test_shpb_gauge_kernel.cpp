@@ -229,3 +229,52 @@ TEST(GaugeStrain, LinearGradientAlongTheNormalFollowsTheFace)
   EXPECT_NEAR(strain(GaugeFace::LO), eps * (1.0 - 1.5 * k * h), 1e-15);
   EXPECT_NEAR(strain(GaugeFace::HI), eps * (1.0 + 1.5 * k * h), 1e-15);
 }
+
+// A curved field u = eps x + beta x^3 (the strain of a Brazilian disc falls off along the
+// diameter): a foil gauge reads (u(L/2) - u(-L/2)) / L. Read at the gauge ends (each slab's
+// line through two lattice planes), the reading stays within 1% of that at every lattice
+// offset, and is closer by at least 1.5 times than the slab centroids' reading at its worst offset.
+TEST(GaugeStrain, EndPointReadingFollowsTheGaugeNotTheLattice)
+{
+  GaugeGeometry g = disc_gauge();
+  const double h = 4e-4, eps = 1e-3, beta = -30.0;    // strain falls 27% from 0 to 1.5 mm
+  g.width = h;
+  const double L = g.length;
+  const double truth = (eps * L + beta * L * L * L / 4.0) / L;
+  const double zero[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  double worst_end = 0.0, worst_centroid = 0.0;
+  for (double offset : {0.0, 0.25, 0.5, 0.75}) {
+    double origin[3] = {g.center[0] + offset * h, g.center[1], g.center[2]};
+    std::vector<Particle> ps;
+    for (auto p : block(origin, h, 10, zero, origin)) {
+      const double xi = p.x0[0] - g.center[0];
+      p.u[0] = eps * xi + beta * xi * xi * xi;
+      ps.push_back(p);
+    }
+    const GaugeSums s = measure(g, ps);
+    ASSERT_TRUE(s.complete());
+    EXPECT_DOUBLE_EQ(s.measured_length(L), L);
+    worst_end = std::max(worst_end, std::fabs(s.strain(L) / truth - 1.0));
+    worst_centroid =
+        std::max(worst_centroid, std::fabs(s.displacement_difference() / s.span() / truth - 1.0));
+  }
+  EXPECT_LT(worst_end, 0.01);
+  EXPECT_LT(1.5 * worst_end, worst_centroid) << worst_end << " " << worst_centroid;    // 0.71% vs 1.38%
+}
+
+// a slab with a single lattice plane has no line: the reading falls back to the centroids
+TEST(GaugeSums, OnePlanePerSlabFallsBackToTheSpan)
+{
+  GaugeSums s;
+  s.add(1, -1.5e-3, 1.0);
+  s.add(1, -1.5e-3, 3.0);
+  s.add(2, 1.5e-3, 10.0);
+  s.add(2, 1.5e-3, 12.0);
+  double u;
+  EXPECT_FALSE(s.displacement_at(0, -1.5e-3, u));
+  EXPECT_DOUBLE_EQ(s.strain(3e-3), 9.0 / 3e-3);
+  EXPECT_DOUBLE_EQ(s.measured_length(3e-3), 3e-3);
+  s.add(2, 1.7e-3, 13.0);    // the plus slab gets a line, the minus slab still has none
+  EXPECT_TRUE(s.displacement_at(1, 1.5e-3, u));
+  EXPECT_DOUBLE_EQ(s.strain(3e-3), s.displacement_difference() / s.span());
+}
