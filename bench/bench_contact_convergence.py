@@ -41,6 +41,9 @@ def main(argv=None):
     parser.add_argument("--laws", nargs="+", default=["hertz"])
     parser.add_argument("--horizon", type=float, default=1.2e-3, help="m")
     parser.add_argument("--m", nargs="+", type=float, default=[3, 4, 5])
+    parser.add_argument("--dg", default="",
+                        help='keywords of fix peri/dg, e.g. "quadrature gauss 3 correction '
+                             'isotropic" (default: its defaults)')
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--json", type=Path)
     parser.add_argument("--out", type=Path, help="keep the runs here")
@@ -54,7 +57,7 @@ def main(argv=None):
         for m in args.m:
             dx = args.horizon / m
             r = run(law, dx, 0.0, 0.0, out, args.ranks,
-                    dict(horizon=args.horizon * 1.00003))    # as 3.0001 dx: whole shells in
+                    dict(horizon=args.horizon * 1.00003, dg=args.dg))  # as 3.0001 dx
             r.update(m=m, horizon=args.horizon)
             group.append(r)
             change = ""

@@ -29,7 +29,7 @@ OFFSETS = [(0.0, 0.0), (0.0, 0.25), (0.0, 0.5), (0.5, 0.0)]
 
 
 def run(law: str, dx: float, ox: float, oy: float, out: Path, ranks: int, extra: dict):
-    tag = "".join(f"_{k}{v:g}" for k, v in sorted(extra.items()) if v)
+    tag = "".join(f"_{k}{v}".replace(" ", "-") for k, v in sorted(extra.items()) if v)
     work = out / f"{law}_dx{dx * 1e3:g}mm_ox{ox:g}_oy{oy:g}{tag}"
     variables = dict(dx=dx, lattice_ox=ox, lattice_oy=oy, contact_law=law, tpost=0,
                      include=INCLUDE, ndump=10 ** 9, **extra)
@@ -54,14 +54,17 @@ def main(argv=None):
     parser.add_argument("--horizon", type=float, default=0.0, help="m; 0 = 3 dx")
     parser.add_argument("--foundation-k", type=float, default=3e14, help="Pa/m")
     parser.add_argument("--spread", type=float, default=0.0,
-                        help="kernel radius in spacings (fix shpb/bar spread); 0 = default")
+                        help="kernel radius in m (fix shpb/bar spread_length); 0 = default")
+    parser.add_argument("--dg", default="",
+                        help='keywords of fix peri/dg, e.g. "quadrature gauss 3 correction '
+                             'isotropic" (default: its defaults)')
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--json", type=Path)
     parser.add_argument("--out", type=Path, help="keep the runs here")
     args = parser.parse_args(argv)
     out = args.out or Path(tempfile.mkdtemp(prefix="bench_contact_"))
     extra = dict(horizon=args.horizon, foundation_k=args.foundation_k,
-                 contact_spread=args.spread)
+                 contact_spread=args.spread, dg=args.dg)
     rows = []
     print(f"{'law':>10} {'dx mm':>6} {'ox':>5} {'oy':>5} {'peak MPa':>9} {'rate 1/s':>9} "
           f"{'wall s':>7}", flush=True)

@@ -44,7 +44,7 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     dispersion_diameter(0.0), poisson_dispersion(0.3), pulse_at(-1.0), face0(0.0),
     face_given(0), center{0.0, 0.0}, center_given(0), law_name("penalty"), law_args{0.0},
     specimen_youngs(0.0), specimen_poisson(0.25), ramp(0.0), points_per_spacing(4.0),
-    spread(1.5), sector(30.0), force_peak(0.0), width_moment(0.0), width_extent(0.0),
+    spread(1.5), spread_length(0.0), sector(30.0), force_peak(0.0), width_moment(0.0), width_extent(0.0),
     lead(-1.0), output_each_run(1), geometry_done(0), ff_steps(0), ff_done(0), offset(0.0),
     force_last(0.0), contact_energy(0.0), ncontact(0.0)
 {
@@ -158,8 +158,12 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "Fix shpb/bar contact {}: missing argument(s); usage: {}", law_name,
                    PeriShpb::contact_law_usage(law_name));
       law_args.clear();
-      for (int k = 0; k < nargs; k++)
+      for (int k = 0; k < nargs; k++) {
+        if (!utils::is_double(arg[iarg + 2 + k]))
+          error->all(FLERR, "Fix shpb/bar contact {}: '{}' is not a number; usage: {}", law_name,
+                     arg[iarg + 2 + k], PeriShpb::contact_law_usage(law_name));
         law_args.push_back(utils::numeric(FLERR, arg[iarg + 2 + k], false, lmp));
+      }
       contact_given = 1;
       iarg += 2 + nargs;
     } else if (key == "surface") {
@@ -211,6 +215,13 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "Fix shpb/bar spread (kernel radius in particle spacings) must be in "
                           "[0.75, 5], got {}", spread);
       iarg += 2;
+    } else if (key == "spread_length") {
+      need(2, "spread_length");
+      spread_length = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (spread_length <= 0.0)
+        error->all(FLERR, "Fix shpb/bar spread_length must be > 0 (distance units), got {}",
+                   spread_length);
+      iarg += 2;
     } else if (key == "sector") {
       need(2, "sector");
       sector = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -254,7 +265,7 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR,
                  "Unknown fix shpb/bar keyword '{}' (known: side file bar length diameter "
                  "density youngs poisson pulse far_end gauge face center stiffness contact "
-                 "surface flat specimen ramp points spread sector lead dispersion "
+                 "surface flat specimen ramp points spread spread_length sector lead dispersion "
                  "dispersion_diameter pulse_at output output_each_run)",
                  key);
     }
@@ -755,7 +766,7 @@ void FixShpbBar::build_contact_points(double spacing)
   } else {
     if (!(spacing > 0.0)) error->all(FLERR, "Fix shpb/bar {}: the specimen has no volume", id);
     samples = surface->facing(axis, side, sector * MY_PI / 180.0, spacing / points_per_spacing);
-    const double support = spread * spacing;
+    const double support = spread_length > 0.0 ? spread_length : spread * spacing;
     // only atoms near the sampled part of the surface can carry a point
     double blo[3] = {1e300, 1e300, 1e300}, bhi[3] = {-1e300, -1e300, -1e300};
     for (const auto &p : samples)
@@ -840,7 +851,7 @@ void FixShpbBar::build_contact_points(double spacing)
     utils::logmesg(lmp, "fix shpb/bar {}: {} contact points carried by {} atom entries{}\n", id,
                    point_ref.size(), owner_tag.size(),
                    dropped ? fmt::format(" ({} surface points with no atom within {} m "
-                                         "dropped)", dropped, spread * spacing)
+                                         "dropped)", dropped, spread_length > 0.0 ? spread_length : spread * spacing)
                            : std::string());
   point_disp.assign(point_ref.size(), 0.0);
   point_gap.assign(point_ref.size(), 0.0);

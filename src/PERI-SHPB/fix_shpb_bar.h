@@ -81,7 +81,7 @@ class FixShpbBar : public Fix {
   std::unique_ptr<PeriShpb::DiscSurface> surface;    // the true surface, if given
   double specimen_youngs, specimen_poisson;
   double ramp;              // on/off ramp of the law (m; 0: the law's default)
-  double points_per_spacing, spread, sector;
+  double points_per_spacing, spread, spread_length, sector;    // spread_length > 0 wins
   // Contact points, the same list on every rank: reference coordinate along the axis, the
   // measure a traction acts on (projected area, or volume for particle centres), the
   // in-plane coordinate across the axis; each carried by owners (CSR: atom tag, weight
