@@ -1,7 +1,8 @@
 """Reading, validating and writing the measured-data format (see doc/data_format.rst).
 
-A *test* is a directory with ``gauges.csv`` (three raw gauge signals) and
-``test.json`` (geometry and bar properties). A *test set* is a directory of test
+A *test* is a directory with ``gauges.csv`` (three raw gauge signals, in strain or in
+volts) and ``test.json`` (geometry, bar properties and, for records in volts, the bridge
+settings). A *test set* is a directory of test
 directories and/or a summary ``tests.csv``. Every problem is reported as a
 DataFormatError whose message names the file and the offending key, column or line,
 because these files are typed by hand or exported from oscilloscopes and the user must
@@ -11,11 +12,12 @@ be able to find the mistake without reading this code.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Optional
+from typing import Optional, Tuple
 
 import numpy as np
 
@@ -26,6 +28,10 @@ TEST_FILE = "test.json"
 SUMMARY_FILE = "tests.csv"
 
 GAUGE_COLUMNS = ("time_s", "incident_bar_strain", "transmitted_bar_strain", "specimen_strain")
+# The gauges, as they are named in gauges.csv columns and test.json keys.
+GAUGES = ("incident_bar", "transmitted_bar", "specimen")
+# A gauge column holds strain (<gauge>_strain) or the bridge output in volts (<gauge>_V).
+UNIT_SUFFIXES = {"strain": "strain", "V": "V"}
 SUMMARY_COLUMNS = ("strain_rate_per_s", "peak_stress_MPa")
 
 # Keys of test.json that must be strictly positive (sizes and material constants).
@@ -41,13 +47,110 @@ NON_NEGATIVE_KEYS = ("incident_gauge_distance_m", "transmitted_gauge_distance_m"
 REQUIRED_KEYS = POSITIVE_KEYS + NON_NEGATIVE_KEYS
 OPTIONAL_KEYS = ("strain_rate_per_s",)
 
+# Bar properties: bar_<property> holds for both bars unless incident_bar_<property> or
+# transmitted_bar_<property> overrides it for one. bar_<property> may be left out when both
+# overrides are given. Poisson's ratio is optional (needed by the dispersion correction and
+# the full bridge).
+BAR_PROPERTIES = ("youngs_modulus_Pa", "density_kg_m3", "diameter_m")
+BAR_OPTIONAL_PROPERTIES = ("poisson_ratio",)
+BAR_OVERRIDE_KEYS = tuple(f"{bar}_{prop}" for bar in ("incident_bar", "transmitted_bar")
+                          for prop in BAR_PROPERTIES + BAR_OPTIONAL_PROPERTIES)
+
+# Bridge settings of gauges recorded in volts: common keys, and per-gauge objects
+# "<gauge>_gauge" with the same keys that override them for one gauge.
+BRIDGE_KEYS = ("gauge_factor", "bridge", "excitation_V", "gain", "poisson_ratio")
+BRIDGES = ("quarter", "half", "full")
+
 # Fewer samples than this cannot hold a pulse, a baseline and a fit window.
 MIN_GAUGE_ROWS = 8
 
 
 @dataclass(frozen=True)
+class BarProperties:
+    """One bar: Young's modulus, density, diameter and (optionally) Poisson's ratio, SI."""
+
+    youngs_modulus_Pa: float
+    density_kg_m3: float
+    diameter_m: float
+    poisson_ratio: Optional[float] = None
+
+    @property
+    def wave_speed_m_s(self) -> float:
+        return math.sqrt(self.youngs_modulus_Pa / self.density_kg_m3)
+
+    @property
+    def area_m2(self) -> float:
+        return math.pi * self.diameter_m ** 2 / 4.0
+
+    @property
+    def axial_stiffness_N(self) -> float:
+        return self.area_m2 * self.youngs_modulus_Pa
+
+
+@dataclass(frozen=True)
+class BridgeSettings:
+    """How a gauge recorded in volts turns into strain (see bridge_strain)."""
+
+    gauge_factor: float
+    bridge: str                      # "quarter", "half" or "full"
+    excitation_V: float
+    gain: float = 1.0                # amplifier gain; negative if it inverts the signal
+    poisson_ratio: Optional[float] = None   # of the gauged material, for the full bridge
+
+    def to_json_dict(self) -> dict:
+        values = {key: getattr(self, key) for key in BRIDGE_KEYS}
+        return {key: value for key, value in values.items() if value is not None}
+
+
+def bridge_strain(volts, settings: BridgeSettings) -> np.ndarray:
+    """Strain (tension positive) from a Wheatstone bridge's output, exactly (no small-strain
+    linearisation), with V_r = V / (gain excitation) and x = gauge_factor * strain:
+
+    quarter (one active axial gauge):                   V_r = x / (4 + 2x)
+    half (two axial gauges in opposite arms, e.g. diametrically opposite on the bar, which
+          cancels bending):                             V_r = x / (2 + x)
+    full (two axial gauges in opposite arms and two transverse, Poisson, gauges in the
+          other two):                                   V_r = x (1 + nu) / (2 + x (1 - nu))
+    """
+    vr = np.asarray(volts, dtype=float) / (settings.gain * settings.excitation_V)
+    gf = settings.gauge_factor
+    if settings.bridge == "quarter":
+        numerator, denominator = 4.0 * vr, gf * (1.0 - 2.0 * vr)
+    elif settings.bridge == "half":
+        numerator, denominator = 2.0 * vr, gf * (1.0 - vr)
+    else:
+        nu = settings.poisson_ratio
+        numerator, denominator = 2.0 * vr, gf * ((1.0 + nu) - vr * (1.0 - nu))
+    if np.any(denominator <= 0.0):
+        worst = float(np.max(np.abs(volts)))
+        raise DataFormatError(f"a reading of {worst:g} V is beyond what a {settings.bridge} "
+                              f"bridge excited at {settings.excitation_V:g} V with gain "
+                              f"{settings.gain:g} can output: check excitation_V and gain")
+    return numerator / denominator
+
+
+def bridge_volts(strain, settings: BridgeSettings) -> np.ndarray:
+    """The bridge output (V) for a strain: the inverse of bridge_strain."""
+    x = settings.gauge_factor * np.asarray(strain, dtype=float)
+    if settings.bridge == "quarter":
+        vr = x / (4.0 + 2.0 * x)
+    elif settings.bridge == "half":
+        vr = x / (2.0 + x)
+    else:
+        nu = settings.poisson_ratio
+        vr = x * (1.0 + nu) / (2.0 + x * (1.0 - nu))
+    return vr * settings.gain * settings.excitation_V
+
+
+@dataclass(frozen=True)
 class TestSetup:
-    """Contents of test.json, SI units."""
+    """Contents of test.json, SI units.
+
+    bar_* are the properties of both bars; incident_bar_* / transmitted_bar_* (None: same as
+    bar_*) override them for one bar. Use ``incident_bar`` and ``transmitted_bar``.
+    ``bridges`` holds, per gauge (GAUGES order), the bridge settings of a gauge recorded in
+    volts, or None.
+    """
 
     specimen_diameter_m: float
     specimen_thickness_m: float
@@ -57,11 +160,40 @@ class TestSetup:
     incident_gauge_distance_m: float
     transmitted_gauge_distance_m: float
     strain_rate_per_s: Optional[float] = None
+    bar_poisson_ratio: Optional[float] = None
+    incident_bar_youngs_modulus_Pa: Optional[float] = None
+    incident_bar_density_kg_m3: Optional[float] = None
+    incident_bar_diameter_m: Optional[float] = None
+    incident_bar_poisson_ratio: Optional[float] = None
+    transmitted_bar_youngs_modulus_Pa: Optional[float] = None
+    transmitted_bar_density_kg_m3: Optional[float] = None
+    transmitted_bar_diameter_m: Optional[float] = None
+    transmitted_bar_poisson_ratio: Optional[float] = None
+    bridges: Tuple[Optional[BridgeSettings], ...] = (None, None, None)
+
+    def _bar(self, which: str) -> BarProperties:
+        values = {}
+        for prop in BAR_PROPERTIES + BAR_OPTIONAL_PROPERTIES:
+            own = getattr(self, f"{which}_{prop}")
+            values[prop] = own if own is not None else getattr(self, f"bar_{prop}")
+        return BarProperties(**values)
+
+    @property
+    def incident_bar(self) -> BarProperties:
+        return self._bar("incident_bar")
+
+    @property
+    def transmitted_bar(self) -> BarProperties:
+        return self._bar("transmitted_bar")
 
     def to_json_dict(self) -> dict:
         values = {key: getattr(self, key) for key in REQUIRED_KEYS}
-        if self.strain_rate_per_s is not None:
-            values["strain_rate_per_s"] = self.strain_rate_per_s
+        for key in OPTIONAL_KEYS + ("bar_poisson_ratio",) + BAR_OVERRIDE_KEYS:
+            if getattr(self, key) is not None:
+                values[key] = getattr(self, key)
+        for gauge, settings in zip(GAUGES, self.bridges):
+            if settings is not None:
+                values[f"{gauge}_gauge"] = settings.to_json_dict()
         return values
 
 
@@ -75,6 +207,7 @@ class ShpbTest:
     transmitted_bar_strain: np.ndarray
     specimen_strain: np.ndarray
     path: Optional[Path] = None
+    signal_units: Tuple[str, ...] = ("strain", "strain", "strain")   # as in gauges.csv
 
     @property
     def name(self) -> str:
@@ -102,7 +235,47 @@ class TestSet:
 # --------------------------------------------------------------------------- test.json
 
 
-def _read_setup(json_path: Path) -> TestSetup:
+def _number(json_path: Path, key: str, value, kind: str = "any", where: str = "") -> float:
+    """A test.json number, checked: kind is positive, non-negative, nonzero, poisson or any."""
+    name = f"'{key}'" + (f" of '{where}'" if where else "")
+    # bool is an int subclass in Python; "true" is never a length.
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise DataFormatError(f"{json_path}: key {name} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise DataFormatError(f"{json_path}: key {name} must be finite, got {value!r}")
+    if kind == "non-negative" and value < 0.0:
+        raise DataFormatError(f"{json_path}: key {name} must not be negative, got {value!r}")
+    if kind == "positive" and value <= 0.0:
+        raise DataFormatError(f"{json_path}: key {name} must be positive, got {value!r}")
+    if kind == "nonzero" and value == 0.0:
+        raise DataFormatError(f"{json_path}: key {name} must not be zero, got {value!r}")
+    if kind == "poisson" and not -1.0 < value < 0.5:
+        raise DataFormatError(f"{json_path}: key {name} is a Poisson's ratio, between -1 and "
+                              f"0.5 (exclusive), got {value!r}")
+    return value
+
+
+def _bridge_values(json_path: Path, raw: dict, where: str = "") -> dict:
+    """The bridge keys present in ``raw`` (test.json or one '<gauge>_gauge' object), checked."""
+    values = {}
+    for key in BRIDGE_KEYS:
+        if key not in raw or raw[key] is None:
+            continue
+        if key == "bridge":
+            if raw[key] not in BRIDGES:
+                name = f"'bridge'" + (f" of '{where}'" if where else "")
+                raise DataFormatError(f"{json_path}: key {name} must be one of "
+                                      f"{', '.join(BRIDGES)}, got {raw[key]!r}")
+            values[key] = raw[key]
+        else:
+            kind = {"gain": "nonzero", "poisson_ratio": "poisson"}.get(key, "positive")
+            values[key] = _number(json_path, key, raw[key], kind, where)
+    return values
+
+
+def _read_setup(json_path: Path):
+    """(TestSetup without bridges, the bridge keys given for each gauge)."""
     try:
         text = json_path.read_text(encoding="utf-8")
     except OSError as err:
@@ -116,28 +289,82 @@ def _read_setup(json_path: Path) -> TestSetup:
     if not isinstance(raw, dict):
         raise DataFormatError(f"{json_path}: must hold a JSON object of key: value pairs")
 
-    missing = [key for key in REQUIRED_KEYS if key not in raw]
+    def overridden(key):      # bar_<prop> may go when both bars give their own
+        prop = key[len("bar_"):]
+        return key.startswith("bar_") and all(
+            raw.get(f"{bar}_{prop}") is not None for bar in ("incident_bar", "transmitted_bar"))
+
+    missing = [key for key in REQUIRED_KEYS if key not in raw and not overridden(key)]
     if missing:
         also = f" (also missing: {', '.join(missing[1:])})" if missing[1:] else ""
-        raise DataFormatError(f"{json_path}: missing required key '{missing[0]}'{also}")
+        first = missing[0]
+        alternative = (f" (or both 'incident_{first}' and 'transmitted_{first}')"
+                       if first.startswith("bar_") else "")
+        raise DataFormatError(f"{json_path}: missing required key '{first}'{alternative}{also}")
 
     values = {}
-    for key in REQUIRED_KEYS + OPTIONAL_KEYS:
-        if key not in raw or (key in OPTIONAL_KEYS and raw[key] is None):
+    for key in REQUIRED_KEYS + OPTIONAL_KEYS + ("bar_poisson_ratio",) + BAR_OVERRIDE_KEYS:
+        if key not in raw or (key not in REQUIRED_KEYS and raw[key] is None):
             continue
-        value = raw[key]
-        # bool is an int subclass in Python; "true" is never a length.
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise DataFormatError(f"{json_path}: key '{key}' must be a number, got {value!r}")
-        value = float(value)
-        if not math.isfinite(value):
-            raise DataFormatError(f"{json_path}: key '{key}' must be finite, got {value!r}")
-        if key in NON_NEGATIVE_KEYS and value < 0.0:
-            raise DataFormatError(f"{json_path}: key '{key}' must not be negative, got {value!r}")
-        if key in POSITIVE_KEYS and value <= 0.0:
-            raise DataFormatError(f"{json_path}: key '{key}' must be positive, got {value!r}")
-        values[key] = value
-    return TestSetup(**values)
+        if key in NON_NEGATIVE_KEYS:
+            kind = "non-negative"
+        elif key.endswith("poisson_ratio"):
+            kind = "poisson"
+        elif key in POSITIVE_KEYS or key in BAR_OVERRIDE_KEYS:
+            kind = "positive"
+        else:
+            kind = "any"
+        values[key] = _number(json_path, key, raw[key], kind)
+    for prop in BAR_PROPERTIES:
+        values.setdefault(f"bar_{prop}", values.get(f"incident_bar_{prop}"))
+
+    common = _bridge_values(json_path, raw)
+    bridges = []
+    for gauge in GAUGES:
+        own = raw.get(f"{gauge}_gauge")
+        if own is None:
+            bridges.append(dict(common))
+            continue
+        if not isinstance(own, dict):
+            raise DataFormatError(f"{json_path}: key '{gauge}_gauge' must be an object of "
+                                  f"bridge settings ({', '.join(BRIDGE_KEYS)}), got {own!r}")
+        unknown = sorted(set(own) - set(BRIDGE_KEYS))
+        if unknown:
+            raise DataFormatError(f"{json_path}: unknown key '{unknown[0]}' in '{gauge}_gauge' "
+                                  f"(expected {', '.join(BRIDGE_KEYS)})")
+        bridges.append({**common, **_bridge_values(json_path, own, f"{gauge}_gauge")})
+    return TestSetup(**values), bridges
+
+
+def _bridge_settings(json_path: Path, setup: TestSetup, given: list, units: tuple) -> tuple:
+    """BridgeSettings for each gauge recorded in volts (None for the others)."""
+    if "V" not in units and any(given):
+        key = next(k for k in BRIDGE_KEYS if any(k in g for g in given))
+        raise DataFormatError(f"{json_path}: key '{key}' is a bridge setting, but "
+                              f"{GAUGES_FILE} records no gauge in volts (no *_V column)")
+    settings = []
+    for gauge, unit, values in zip(GAUGES, units, given):
+        if unit != "V":
+            settings.append(None)
+            continue
+        for key in ("gauge_factor", "bridge", "excitation_V"):
+            if key not in values:
+                raise DataFormatError(
+                    f"{json_path}: missing key '{key}' for the {gauge} gauge, which "
+                    f"{GAUGES_FILE} records in volts (column '{gauge}_V'); give it at the top "
+                    f"level or in '{gauge}_gauge'")
+        values = dict(values)
+        if values["bridge"] == "full" and values.get("poisson_ratio") is None:
+            bar_nu = (getattr(setup, gauge).poisson_ratio if gauge != "specimen" else None)
+            if bar_nu is None:
+                hint = ("the bar's 'bar_poisson_ratio' or " if gauge != "specimen" else "")
+                raise DataFormatError(
+                    f"{json_path}: the full bridge of the {gauge} gauge needs a Poisson's "
+                    f"ratio for its transverse arms: give {hint}'poisson_ratio' in "
+                    f"'{gauge}_gauge'")
+            values["poisson_ratio"] = bar_nu
+        settings.append(BridgeSettings(**values))
+    return tuple(settings)
 
 
 # --------------------------------------------------------------------------- CSV tables
@@ -216,8 +443,38 @@ def _locate_bad_cell(csv_path, column_cells, line_numbers, column):
     raise AssertionError("astype(float) failed but every cell parses")  # pragma: no cover
 
 
-def _read_gauges(csv_path: Path) -> dict:
-    table = _read_csv_table(csv_path, GAUGE_COLUMNS, exact_header=True)
+def _gauge_units(csv_path: Path) -> tuple:
+    """Each gauge's unit ('strain' or 'V') from the header of gauges.csv."""
+    try:
+        with open(csv_path, newline="", encoding="utf-8-sig") as handle:
+            header = next((row for row in csv.reader(handle) if any(c.strip() for c in row)),
+                          None)
+    except OSError as err:
+        raise DataFormatError(f"{csv_path}: cannot read ({err.strerror})") from None
+    except (csv.Error, UnicodeDecodeError) as err:
+        raise DataFormatError(f"{csv_path}: not a readable CSV file ({err})") from None
+    if header is None:
+        raise DataFormatError(f"{csv_path}: file is empty (expected header "
+                              f"{','.join(GAUGE_COLUMNS)})")
+    header = [cell.strip() for cell in header]
+    units = []
+    for position, gauge in enumerate(GAUGES, start=1):
+        cell = header[position] if position < len(header) else ""
+        unit = cell[len(gauge) + 1:] if cell.startswith(gauge + "_") else ""
+        if unit not in UNIT_SUFFIXES or header[0] != "time_s" or len(header) != 4:
+            raise DataFormatError(
+                f"{csv_path}: line 1: header must be exactly '{','.join(GAUGE_COLUMNS)}' "
+                f"(a gauge recorded in volts: <gauge>_V instead of <gauge>_strain), found "
+                f"'{','.join(header)}'")
+        units.append(unit)
+    return tuple(units)
+
+
+def _read_gauges(csv_path: Path):
+    """(table of the columns, each gauge's unit)."""
+    units = _gauge_units(csv_path)
+    columns = ("time_s",) + tuple(f"{g}_{u}" for g, u in zip(GAUGES, units))
+    table = _read_csv_table(csv_path, columns, exact_header=True)
     time = table["time_s"]
     if time.size < MIN_GAUGE_ROWS:
         raise DataFormatError(f"{csv_path}: only {time.size} data rows, at least "
@@ -230,7 +487,7 @@ def _read_gauges(csv_path: Path) -> dict:
             f"{csv_path}: line {line_numbers[first]}: column 'time_s' must increase strictly "
             f"({time[first]!r} follows {time[first - 1]!r} on line {line_numbers[first - 1]})"
         )
-    return table
+    return table, units
 
 
 # --------------------------------------------------------------------------- public loaders
@@ -246,22 +503,31 @@ def _require_directory(directory, what: str) -> Path:
 
 
 def load_test(directory) -> ShpbTest:
-    """Load and validate one test directory (gauges.csv + test.json)."""
+    """Load and validate one test directory (gauges.csv + test.json); gauges recorded in
+    volts come back in strain (the bridge settings stay in ``setup.bridges``)."""
     path = _require_directory(directory, "test")
     for name in (GAUGES_FILE, TEST_FILE):
         if not (path / name).is_file():
             raise DataFormatError(f"{path / name}: missing file (a test directory needs "
                                   f"{GAUGES_FILE} and {TEST_FILE})")
-    setup = _read_setup(path / TEST_FILE)
-    table = _read_gauges(path / GAUGES_FILE)
-    return ShpbTest(
-        setup=setup,
-        time_s=table["time_s"],
-        incident_bar_strain=table["incident_bar_strain"],
-        transmitted_bar_strain=table["transmitted_bar_strain"],
-        specimen_strain=table["specimen_strain"],
-        path=path,
-    )
+    setup, given = _read_setup(path / TEST_FILE)
+    table, units = _read_gauges(path / GAUGES_FILE)
+    bridges = _bridge_settings(path / TEST_FILE, setup, given, units)
+    setup = dataclasses.replace(setup, bridges=bridges)
+    strains = {}
+    for gauge, unit, settings in zip(GAUGES, units, bridges):
+        column = f"{gauge}_{unit}"
+        if settings is None:
+            strains[f"{gauge}_strain"] = table[column]
+            continue
+        try:
+            strains[f"{gauge}_strain"] = bridge_strain(table[column], settings)
+        except DataFormatError as err:
+            raise DataFormatError(f"{path / GAUGES_FILE}: column '{column}': {err}") from None
+    return ShpbTest(setup=setup, time_s=table["time_s"], path=path, signal_units=units,
+                    incident_bar_strain=strains["incident_bar_strain"],
+                    transmitted_bar_strain=strains["transmitted_bar_strain"],
+                    specimen_strain=strains["specimen_strain"])
 
 
 def load_summary(csv_path) -> TestSummary:
@@ -306,17 +572,21 @@ def load_test_set(directory) -> TestSet:
 
 
 def write_test(directory, test: ShpbTest) -> Path:
-    """Write a test in the measured-data format; the directory is created if needed."""
+    """Write a test in the measured-data format; the directory is created if needed. A gauge
+    with bridge settings in ``test.setup.bridges`` is written in volts, as a lab records it."""
     path = Path(directory)
     path.mkdir(parents=True, exist_ok=True)
     (path / TEST_FILE).write_text(json.dumps(test.setup.to_json_dict(), indent=2) + "\n",
                                   encoding="utf-8")
-    columns = np.column_stack([test.time_s, test.incident_bar_strain,
-                               test.transmitted_bar_strain, test.specimen_strain])
+    header, columns = ["time_s"], [test.time_s]
+    for gauge, settings in zip(GAUGES, test.setup.bridges):
+        strain = getattr(test, f"{gauge}_strain")
+        header.append(f"{gauge}_strain" if settings is None else f"{gauge}_V")
+        columns.append(strain if settings is None else bridge_volts(strain, settings))
     # 12 significant digits: far below gauge resolution, and keeps round-trips exact
     # enough that the synthetic-data tests are limited by physics, not by formatting.
-    np.savetxt(path / GAUGES_FILE, columns, fmt="%.12e", delimiter=",",
-               header=",".join(GAUGE_COLUMNS), comments="")
+    np.savetxt(path / GAUGES_FILE, np.column_stack(columns), fmt="%.12e", delimiter=",",
+               header=",".join(header), comments="")
     return path
 
 
