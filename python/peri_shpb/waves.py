@@ -55,7 +55,7 @@ def _first_true(mask: np.ndarray) -> int:
 
 
 def detect_pulse_foot(time_s, signal, search_span_s: float, threshold_fraction: float = 0.02,
-                      foot_fit_hi_fraction: float = 0.2) -> PulseFoot:
+                      foot_fit_hi_fraction: float = 0.2, what: str = "incident gauge") -> PulseFoot:
     """Locate the first pulse in ``signal`` (already baseline-corrected).
 
     Robust to noise in three ways: the pulse is first found at 50% of the record's
@@ -71,7 +71,7 @@ def detect_pulse_foot(time_s, signal, search_span_s: float, threshold_fraction: 
     magnitude = np.abs(signal)
     record_peak = magnitude.max()
     if record_peak <= 0.0:
-        raise ReductionError("the incident gauge signal is identically zero")
+        raise ReductionError(f"the {what} signal is identically zero")
 
     rough = _first_true(magnitude >= 0.5 * record_peak)
     polarity = 1.0 if signal[rough] > 0.0 else -1.0
@@ -85,7 +85,7 @@ def detect_pulse_foot(time_s, signal, search_span_s: float, threshold_fraction: 
     below_before_peak = np.nonzero(aligned[: peak_index + 1] < threshold)[0]
     if below_before_peak.size == 0:
         raise ReductionError(
-            "the incident gauge record starts after the incident pulse has arrived: "
+            f"the {what} record starts after the {what.split()[0]} pulse has arrived: "
             "a pre-trigger part below the detection threshold is needed")
     threshold_index = int(below_before_peak[-1]) + 1
 
@@ -225,3 +225,34 @@ def moving_average(time_s, signal, width_s: float) -> np.ndarray:
         return signal
     padded = np.pad(signal, (width // 2, width - 1 - width // 2), mode="edge")
     return np.convolve(padded, np.ones(width) / width, mode="valid")
+
+
+def uniform_interval(time_s, what: str) -> float:
+    """The sampling interval of a uniformly sampled record, or ReductionError naming ``what``
+    needs it. Steps may jitter by 1% (times printed with few digits by a scope)."""
+    time_s = np.asarray(time_s, dtype=float)
+    interval = (time_s[-1] - time_s[0]) / (time_s.size - 1)
+    steps = np.diff(time_s)
+    if np.max(np.abs(steps - interval)) > 0.01 * interval:
+        raise ReductionError(
+            f"{what} needs a uniformly sampled record, but the time_s steps of gauges.csv "
+            f"range from {steps.min():.6g} s to {steps.max():.6g} s")
+    return float(interval)
+
+
+def lowpass(time_s, signal, cutoff_Hz: float, order: int = 4) -> np.ndarray:
+    """Zero-phase Butterworth low-pass (scipy.signal.butter + sosfiltfilt): run forward and
+    backward, so no time shift and a gain of |H|^2, 1/2 at the cutoff."""
+    from scipy.signal import butter, sosfiltfilt
+
+    interval = uniform_interval(time_s, "the low-pass filter")
+    nyquist = 0.5 / interval
+    if not 0.0 < cutoff_Hz < nyquist:
+        raise ReductionError(
+            f"low-pass cutoff {cutoff_Hz:g} Hz must be above 0 and below the Nyquist frequency "
+            f"{nyquist:g} Hz of the record (sampling interval {interval:g} s)")
+    sos = butter(order, cutoff_Hz, btype="low", fs=1.0 / interval, output="sos")
+    try:
+        return sosfiltfilt(sos, np.asarray(signal, dtype=float))
+    except ValueError as err:     # a record shorter than the filter's edge padding
+        raise ReductionError(f"low-pass filter: {err}") from None
