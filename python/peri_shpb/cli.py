@@ -26,19 +26,24 @@ EXIT_INPUT_ERROR = 2
 
 # --------------------------------------------------------------------------- reduce
 
+# Options of the reduction as the command line names them, for the messages of bad values.
+REDUCE_FLAGS = {"threshold_fraction": "--threshold", "window_lo": "--window-lo",
+                "window_hi": "--window-hi", "window_time_s": "--window-time",
+                "smoothing_s": "--smooth", "lowpass_Hz": "--lowpass",
+                "lowpass_order": "--lowpass-order", "align_tolerance": "--align-tolerance",
+                "passage_margin": "--passage-margin"}
 
-def add_reduce_command(subparsers):
-    parser = subparsers.add_parser(
-        "reduce", help="reduce a measured test directory (Eqs. 2.1-2.3)",
-        description="Reduce DIR (gauges.csv + test.json): writes DIR/reduced.csv and "
-                    "DIR/summary.json and prints the summary. See doc/peri_shpb_reduce.rst.")
-    parser.add_argument("directory", metavar="DIR", type=Path, help="test directory")
+
+def add_reduction_options(parser):
+    """The options of `reduce` and `reduce-batch`, one set so that the two cannot differ."""
+    from .reduce import ALIGNMENTS, LOADS
+
     parser.add_argument("--window-lo", type=float, default=0.10, metavar="F",
-                        help="strain-rate window start, fraction of the specimen strain at "
-                             "peak stress (default 0.10)")
+                        help="strain-rate window start, fraction of the peak stress on the "
+                             "loading branch (or of the specimen strain at peak stress with "
+                             "--window-basis strain) (default 0.10)")
     parser.add_argument("--window-hi", type=float, default=0.90, metavar="F",
-                        help="strain-rate window end, fraction of the specimen strain at peak "
-                             "stress (default 0.90)")
+                        help="strain-rate window end, same fractions (default 0.90)")
     parser.add_argument("--window-basis", choices=["stress", "strain"], default="stress",
                         help="strain-rate window: the loading branch between the fractions of "
                              "the peak stress (default), or between the fractions of the "
@@ -49,32 +54,117 @@ def add_reduce_command(subparsers):
     parser.add_argument("--threshold", type=float, default=0.02, metavar="F",
                         help="pulse detection threshold, fraction of the incident peak "
                              "(default 0.02)")
+    parser.add_argument("--lowpass", type=float, metavar="HZ",
+                        help="zero-phase Butterworth low-pass of every gauge with this cutoff "
+                             "(Hz) before anything else (default: none)")
+    parser.add_argument("--lowpass-order", type=int, default=4, metavar="N",
+                        help="order of the low-pass filter (default 4; run forward and "
+                             "backward, so the gain at the cutoff is 1/2)")
     parser.add_argument("--smooth", type=float, default=0.0, metavar="T",
-                        help="centred moving average of every gauge over T seconds before the "
-                             "reduction, a lab's low-pass filter (default 0: none)")
-    parser.add_argument("--plot", action="store_true", help="also write DIR/reduced.png")
+                        help="centred moving average (box-car) of every gauge over T seconds "
+                             "(default 0: none)")
+    parser.add_argument("--load", choices=list(LOADS), default="mean",
+                        help="the load of Eq. 2.3: mean (P1+P2)/2 of Eq. 2.2 (default), "
+                             "transmitted P2, or incident P1")
+    parser.add_argument("--align", choices=list(ALIGNMENTS), default="nominal",
+                        help="travel times gauge to specimen: nominal, a/c0 from test.json "
+                             "(default), or measured from the waves' feet on the record")
+    parser.add_argument("--align-tolerance", type=float, default=0.025, metavar="F",
+                        help="largest relative difference of a measured travel time from "
+                             "test.json's before --align measured refuses (default 0.025)")
+    parser.add_argument("--dispersion", action="store_true",
+                        help="correct the bar records for Pochhammer-Chree dispersion over the "
+                             "gauge distances (needs bar_poisson_ratio in test.json)")
+    parser.add_argument("--passage-margin", type=float, default=0.05, metavar="F",
+                        help="the first passage ends (1 + F) incident-pulse durations after "
+                             "the incident arrival (default 0.05)")
+    parser.add_argument("--plot", action="store_true",
+                        help="also write reduced.png and the paper's Figs 5, 6 and 9")
+
+
+def reduction_options(args):
+    """ReductionOptions from the parsed options; a bad value is a one-line input error that
+    names the option."""
+    from .reduce import ReductionOptions
+
+    try:
+        return ReductionOptions(
+            threshold_fraction=args.threshold, window_lo=args.window_lo,
+            window_hi=args.window_hi, window_basis=args.window_basis,
+            window_time_s=tuple(args.window_time) if args.window_time else None,
+            smoothing_s=args.smooth, lowpass_Hz=args.lowpass, lowpass_order=args.lowpass_order,
+            load=args.load, alignment=args.align, align_tolerance=args.align_tolerance,
+            dispersion=args.dispersion, passage_margin=args.passage_margin)
+    except ValueError as err:
+        message = str(err)
+        for name, flag in REDUCE_FLAGS.items():
+            message = re.sub(rf"\b{name}\b", f"{flag} ({name})", message, count=1)
+        raise PeriShpbError(f"invalid option: {message}") from None
+
+
+def add_reduce_command(subparsers):
+    parser = subparsers.add_parser(
+        "reduce", help="reduce a measured test directory (Eqs. 2.1-2.3)",
+        description="Reduce DIR (gauges.csv + test.json): writes reduced.csv and summary.json "
+                    "into DIR (or --out) and prints the summary. See doc/peri_shpb_reduce.rst.")
+    parser.add_argument("directory", metavar="DIR", type=Path, help="test directory")
+    parser.add_argument("--out", type=Path, metavar="OUT",
+                        help="write the results into OUT (created) instead of DIR")
+    add_reduction_options(parser)
     parser.set_defaults(handler=run_reduce)
+
+
+def _write_results(reduction, where: Path, plot: bool):
+    from .reduce import write_reduction
+
+    write_reduction(reduction, where)
+    if plot:
+        from .plotting import PLOT_FILE, plot_paper_figures, plot_reduction
+        plot_reduction(reduction, where / PLOT_FILE)
+        plot_paper_figures(reduction, where)
 
 
 def run_reduce(args) -> int:
     from .data import load_test
-    from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
+    from .reduce import reduce_test, summary_dict
 
-    try:
-        options = ReductionOptions(
-            threshold_fraction=args.threshold, window_lo=args.window_lo,
-            window_hi=args.window_hi, window_basis=args.window_basis,
-            window_time_s=tuple(args.window_time) if args.window_time else None,
-            smoothing_s=args.smooth)
-    except ValueError as err:
-        raise PeriShpbError(f"invalid option: {err}") from None
+    options = reduction_options(args)
     reduction = reduce_test(load_test(args.directory), options)
-    write_reduction(reduction, args.directory)
-    if args.plot:
-        from .plotting import PLOT_FILE, plot_reduction
-        plot_reduction(reduction, args.directory / PLOT_FILE)
+    _write_results(reduction, args.out or args.directory, args.plot)
     print(json.dumps(summary_dict(reduction), indent=2))
     return 0
+
+
+def add_reduce_batch_command(subparsers):
+    parser = subparsers.add_parser(
+        "reduce-batch", help="reduce every test of a folder into OUT, with OUT/tests.csv",
+        description="Reduce every test directory of DATA (a sub-directory with gauges.csv and "
+                    "test.json) with the same options: OUT/<test>/ gets its reduced.csv and "
+                    "summary.json (and figures with --plot), OUT/tests.csv one line per test "
+                    "(the summary format the study and compare read). A test that cannot be "
+                    "reduced is named on stderr, the others are still written, and the exit "
+                    "status is then 2.")
+    parser.add_argument("data", metavar="DATA", type=Path, help="folder of test directories")
+    parser.add_argument("--out", type=Path, required=True, metavar="OUT",
+                        help="output folder (created); never the raw-data folder itself")
+    add_reduction_options(parser)
+    parser.set_defaults(handler=run_reduce_batch)
+
+
+def run_reduce_batch(args) -> int:
+    from .reduce import reduce_batch
+
+    options = reduction_options(args)
+    if args.out.resolve() == args.data.resolve():
+        raise PeriShpbError(f"--out {args.out} is the raw-data folder: give another folder")
+    report = reduce_batch(args.data, args.out, options,
+                          write=lambda reduction, where: _write_results(reduction, where,
+                                                                        args.plot))
+    for name, message in report.failures:
+        print(f"{PROG}: error: {name}: {' '.join(message.splitlines())}", file=sys.stderr)
+    print(f"reduced {len(report.rows)} of {len(report.rows) + len(report.failures)} tests "
+          f"into {args.out}; {report.csv_path}")
+    return EXIT_INPUT_ERROR if report.failures else 0
 
 
 # --------------------------------------------------------------------------- synth
@@ -363,8 +453,9 @@ def run_plant(args) -> int:
 
 # --------------------------------------------------------------------------- entry point
 
-SUBCOMMANDS = [add_reduce_command, add_synth_command, add_simulate_command, add_study_command,
-               add_compare_command, add_diagnose_command, add_plant_command]
+SUBCOMMANDS = [add_reduce_command, add_reduce_batch_command, add_synth_command,
+               add_simulate_command, add_study_command, add_compare_command,
+               add_diagnose_command, add_plant_command]
 
 
 class ArgumentParser(argparse.ArgumentParser):

@@ -21,14 +21,20 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from .data import ShpbTest, TestSet, TestSummary
-from .errors import ReductionError
+from .data import ShpbTest, TestSet, TestSummary, is_test_directory, load_test
+from .errors import DataFormatError, PeriShpbError, ReductionError
 from .waves import (WaveSeparation, detect_pulse_foot, early_baseline, lowpass, moving_average,
                     record_baseline, separate_incident_reflected, shift_wave, uniform_interval)
 
 REDUCED_FILE = "reduced.csv"
 SUMMARY_JSON = "summary.json"
 REDUCED_COLUMNS = ("time_s", "P1_N", "P2_N", "stress_MPa", "specimen_strain")
+BATCH_SUMMARY_FILE = "tests.csv"
+BATCH_REPORT_FILE = "batch.json"
+# One line per test in a batch's tests.csv: the two columns of the summary format first.
+BATCH_COLUMNS = ("test", "strain_rate_per_s", "peak_stress_MPa", "strain_rate_stderr_per_s",
+                 "time_to_peak_s", "equilibrium_ratio_at_peak", "loading_rate_MPa_per_us",
+                 "force_imbalance_rms", "transmitted_lag_s", "nominal_strain_rate_per_s")
 
 
 LOADS = ("mean", "transmitted", "incident")
@@ -157,6 +163,7 @@ class Reduction:
     transmitted_lag_s: float = math.nan              # fitted lag of P2 behind P1 on it
     alignment: dict = field(default_factory=dict)    # {"incident_bar": BarAlignment, ...}
     options: ReductionOptions = field(default_factory=lambda: ReductionOptions())
+    specimen_geometry_m: Tuple[float, float] = (math.nan, math.nan)   # D, B of Eq. 2.3
 
 
 def _finite_or_none(value):
@@ -327,6 +334,22 @@ def fit_transmitted_lag(time_s, p1, p2, branch, max_lag_s: float) -> float:
     return float(refined.x)
 
 
+# A foot is placed to a small fraction of a microsecond only where the wave rises from it:
+# with the slope at the foot below this fraction of the mean rise over the fitted edge (a
+# reflected wave that starts flat, 0.55 on a 290 MPa synthetic test) it is 0.2 us off or
+# worse, as much as the misalignment it is meant to correct.
+MIN_FOOT_SLOPE_RATIO = 0.6
+
+
+def _check_foot(foot, what):
+    if not foot.foot_slope_ratio >= MIN_FOOT_SLOPE_RATIO:
+        raise ReductionError(
+            f"measured alignment: the {what} starts flat (its slope at the foot is "
+            f"{foot.foot_slope_ratio:.2f} of its mean rise, below {MIN_FOOT_SLOPE_RATIO}), so its "
+            "foot cannot be placed to a fraction of a microsecond; a specimen stiff against "
+            "the bars reflects little at first. Use --align nominal")
+
+
 def _measured_travel_times(time_s, incident, reflected, transmitted, nominal_i, nominal_t,
                            passage_s, options: ReductionOptions):
     """Gauge-to-face travel times of the two bars from the feet of the waves (gauge clock):
@@ -334,13 +357,19 @@ def _measured_travel_times(time_s, incident, reflected, transmitted, nominal_i, 
     foot a_t/c0 after the incident's arrival at the face. Returns (incident foot, d_i, d_t)."""
     threshold = options.threshold_fraction
     tolerance = options.align_tolerance
-    incident_foot = detect_pulse_foot(time_s, incident, nominal_i, threshold,
-                                      what="incident wave").foot_time_s
+    # Curved feet (a parabola through each rising edge): the reflected and transmitted
+    # waves bend from their feet, and the travel times need them to well under 1 us.
+    incident = detect_pulse_foot(time_s, incident, nominal_i, threshold, what="incident wave",
+                                 curved=True)
+    _check_foot(incident, "incident wave")
+    incident_foot = incident.foot_time_s
     # only the first passage: the reflected wave from its earliest to its latest arrival
     latest = incident_foot + 2.0 * nominal_i * (1.0 + tolerance) + passage_s
     first_pass = np.where(time_s <= latest, reflected, 0.0)
-    reflected_foot = detect_pulse_foot(time_s, first_pass, passage_s, threshold,
-                                       what="reflected wave").foot_time_s
+    reflected = detect_pulse_foot(time_s, first_pass, passage_s, threshold,
+                                  what="reflected wave", curved=True)
+    _check_foot(reflected, "reflected wave at the incident gauge")
+    reflected_foot = reflected.foot_time_s
     travel_i = 0.5 * (reflected_foot - incident_foot)
     deviation = travel_i / nominal_i - 1.0
     if abs(deviation) > tolerance:
@@ -356,9 +385,10 @@ def _measured_travel_times(time_s, incident, reflected, transmitted, nominal_i, 
     if nominal_t == 0.0:
         return incident_foot, travel_i, 0.0
     latest = arrival + nominal_t * (1.0 + tolerance) + passage_s
-    transmitted_foot = detect_pulse_foot(time_s, np.where(time_s <= latest, transmitted, 0.0),
-                                         passage_s, threshold,
-                                         what="transmitted gauge").foot_time_s
+    transmitted = detect_pulse_foot(time_s, np.where(time_s <= latest, transmitted, 0.0),
+                                    passage_s, threshold, what="transmitted gauge", curved=True)
+    _check_foot(transmitted, "transmitted wave")
+    transmitted_foot = transmitted.foot_time_s
     travel_t = transmitted_foot - arrival
     deviation = travel_t / nominal_t - 1.0
     if abs(deviation) > tolerance:
@@ -532,6 +562,7 @@ def reduce_test(test: ShpbTest, options: Optional[ReductionOptions] = None) -> R
         strain_rate_stderr_per_s=rate_error, loading_rate_MPa_per_us=loading_rate,
         loading_branch_s=branch_span, force_imbalance_rms=imbalance, transmitted_lag_s=lag,
         alignment=alignment, options=options,
+        specimen_geometry_m=(setup.specimen_diameter_m, setup.specimen_thickness_m),
     )
 
 
@@ -603,3 +634,56 @@ def summarise_test_set(test_set: TestSet,
         peaks = list(test_set.summary.peak_stress_MPa) + peaks
     return TestSummary(strain_rate_per_s=np.array(rates, dtype=float),
                        peak_stress_MPa=np.array(peaks, dtype=float), path=test_set.path)
+
+
+@dataclass
+class BatchReport:
+    """What reduce_batch did: a summary row per reduced test, (name, message) per failure."""
+
+    rows: list
+    failures: list
+    csv_path: Path
+
+
+def reduce_batch(data_dir, out_dir, options: Optional[ReductionOptions] = None,
+                 write=write_reduction) -> BatchReport:
+    """Reduce every test directory of ``data_dir`` into ``out_dir/<test>/`` (``write``) and
+    write ``out_dir/tests.csv`` (BATCH_COLUMNS) and ``out_dir/batch.json``. A test that fails
+    to load or reduce is reported and skipped, so one bad record does not stop a campaign."""
+    import csv
+
+    data_dir, out_dir = Path(data_dir), Path(out_dir)
+    if not data_dir.is_dir():
+        raise DataFormatError(f"{data_dir}: test set directory does not exist")
+    directories = [sub for sub in sorted(data_dir.iterdir()) if is_test_directory(sub)]
+    if not directories:
+        raise DataFormatError(f"{data_dir}: no test directories (sub-directories holding "
+                              "gauges.csv and test.json)")
+    options = options or ReductionOptions()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    rows, failures = [], []
+    for directory in directories:
+        try:
+            reduction = reduce_test(load_test(directory), options)
+        except PeriShpbError as err:
+            failures.append((directory.name, str(err)))
+            continue
+        write(reduction, out_dir / directory.name)
+        summary = summary_dict(reduction)
+        rows.append({"test": directory.name,
+                     **{key: summary.get(key) for key in BATCH_COLUMNS[1:]}})
+    csv_path = out_dir / BATCH_SUMMARY_FILE
+    with open(csv_path, "w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle, lineterminator="\n")
+        writer.writerow(BATCH_COLUMNS)
+        for row in rows:
+            writer.writerow(["" if row[key] is None else
+                             (row[key] if key == "test" else f"{row[key]:.10g}")
+                             for key in BATCH_COLUMNS])
+    (out_dir / BATCH_REPORT_FILE).write_text(json.dumps({
+        "data": str(data_dir), "reduced": [row["test"] for row in rows],
+        "failed": [{"test": name, "error": message} for name, message in failures],
+        "options": options.to_json_dict(),
+        "version": {"reduction": REDUCTION_VERSION, "source": source_version()},
+    }, indent=2) + "\n", encoding="utf-8")
+    return BatchReport(rows=rows, failures=failures, csv_path=csv_path)

@@ -15,6 +15,15 @@ F rises as a quarter sine to the peak force at ``time_to_peak_s`` (the force tha
 drop at fracture. The specimen strain grows linearly at ``strain_rate_per_s`` until
 ``time_to_peak_s`` and then ``post_peak_strain_rate_factor`` times faster (crack
 opening under the gauge).
+
+What a lab record has on top, each optional: the second passage of the waves
+(``second_passage_fraction``: the incident-gauge record repeats, scaled, 2L/c0 after the
+first pass, and the transmitted wave comes back inverted from the free far end of its bar),
+a transmitted bar unlike the incident one (``transmitted_bar_*``) and Pochhammer-Chree
+dispersion (``dispersive_bars``, with ``bar_poisson_ratio``): the incident pulse is the
+half sine at its gauge and disperses on its way to the specimen, the reflected and
+transmitted waves disperse on their way from it to the gauges. The interface forces, the
+stress and the strain rate stay the closed forms above in every case.
 """
 
 from __future__ import annotations
@@ -36,9 +45,9 @@ TRUTH_FILE = "synthetic_truth.json"
 
 # One line per SyntheticSpec field, used for the ``peri-shpb synth`` help.
 FIELD_HELP = {
-    "bar_youngs_modulus_Pa": "Young's modulus E of both bars (Pa)",
-    "bar_density_kg_m3": "density of both bars (kg/m^3)",
-    "bar_diameter_m": "diameter of both bars (m)",
+    "bar_youngs_modulus_Pa": "Young's modulus E of the bars (Pa)",
+    "bar_density_kg_m3": "density of the bars (kg/m^3)",
+    "bar_diameter_m": "diameter of the bars (m)",
     "specimen_diameter_m": "disc diameter D (m)",
     "specimen_thickness_m": "disc thickness B (m)",
     "incident_gauge_distance_m": "incident gauge to specimen face (m)",
@@ -59,6 +68,17 @@ FIELD_HELP = {
     "gauge_offsets": "zero offsets of the incident, transmitted, specimen gauges (strain)",
     "seed": "random seed of the noise",
     "nominal_strain_rate_per_s": "strain_rate_per_s to write into test.json (1/s)",
+    "second_passage_fraction": "amplitude of the waves' second passage, 2L/c0 later, relative "
+                               "to the first (0: none)",
+    "incident_bar_length_m": "incident bar length L (m), for the second passage",
+    "transmitted_bar_length_m": "transmitted bar length (m), for the second passage",
+    "transmitted_bar_youngs_modulus_Pa": "Young's modulus of the transmitted bar, if not the "
+                                         "incident bar's (Pa)",
+    "transmitted_bar_density_kg_m3": "density of the transmitted bar, if not the incident "
+                                     "bar's (kg/m^3)",
+    "transmitted_bar_diameter_m": "diameter of the transmitted bar, if not the incident bar's (m)",
+    "bar_poisson_ratio": "Poisson's ratio of the bars, written to test.json (-)",
+    "dispersive_bars": "1: the bar waves disperse (Pochhammer-Chree, bar_poisson_ratio)",
 }
 
 
@@ -90,6 +110,14 @@ class SyntheticSpec:
     gauge_offsets: Tuple[float, float, float] = (0.0, 0.0, 0.0)  # zero offsets, strain
     seed: int = 0
     nominal_strain_rate_per_s: Optional[float] = None  # copied into test.json if given
+    second_passage_fraction: float = 0.0      # second pass of the waves, 2L/c0 later
+    incident_bar_length_m: float = 1.2
+    transmitted_bar_length_m: float = 1.2
+    transmitted_bar_youngs_modulus_Pa: Optional[float] = None   # None: the incident bar's
+    transmitted_bar_density_kg_m3: Optional[float] = None
+    transmitted_bar_diameter_m: Optional[float] = None
+    bar_poisson_ratio: Optional[float] = None  # written into test.json if given
+    dispersive_bars: int = 0                  # 1: Pochhammer-Chree dispersion of the waves
 
     def __post_init__(self):
         positive = ("bar_youngs_modulus_Pa", "bar_density_kg_m3", "bar_diameter_m",
@@ -106,6 +134,42 @@ class SyntheticSpec:
                 raise ValueError(f"{name} must not be negative, got {getattr(self, name)!r}")
         if not abs(self.force_imbalance) < 1.0:
             raise ValueError("force_imbalance must be between -1 and 1")
+        for name in ("transmitted_bar_youngs_modulus_Pa", "transmitted_bar_density_kg_m3",
+                     "transmitted_bar_diameter_m"):
+            if getattr(self, name) is not None and not getattr(self, name) > 0.0:
+                raise ValueError(f"{name} must be positive, got {getattr(self, name)!r}")
+        if self.bar_poisson_ratio is not None and not -1.0 < self.bar_poisson_ratio < 0.5:
+            raise ValueError(f"bar_poisson_ratio must lie in (-1, 0.5), got "
+                             f"{self.bar_poisson_ratio!r}")
+        if self.dispersive_bars not in (0, 1):
+            raise ValueError("dispersive_bars is 0 or 1")
+        if self.dispersive_bars and self.bar_poisson_ratio is None:
+            raise ValueError("dispersive_bars needs bar_poisson_ratio")
+        if not 0.0 <= self.second_passage_fraction <= 1.0:
+            raise ValueError("second_passage_fraction must be between 0 and 1")
+        if self.second_passage_fraction > 0.0:
+            # the first reflection must have passed the incident gauge before the second
+            # incident pass reaches it, and the transmitted gauge must lie on its bar
+            shortest = (self.incident_gauge_distance_m
+                        + 0.5 * self.wave_speed_m_s * self.pulse_duration_s)
+            if not self.incident_bar_length_m > shortest:
+                raise ValueError(f"incident_bar_length_m must exceed {shortest:g} m (gauge "
+                                 "distance + c0 T/2) for the second passage to follow the first")
+            if not self.transmitted_bar_length_m > self.transmitted_gauge_distance_m:
+                raise ValueError("transmitted_bar_length_m must exceed "
+                                 "transmitted_gauge_distance_m")
+
+    @property
+    def transmitted_bar(self):
+        """(E, rho, d) of the transmitted bar."""
+        return tuple(getattr(self, f"bar_{p}") if getattr(self, f"transmitted_bar_{p}") is None
+                     else getattr(self, f"transmitted_bar_{p}")
+                     for p in ("youngs_modulus_Pa", "density_kg_m3", "diameter_m"))
+
+    @property
+    def transmitted_wave_speed_m_s(self) -> float:
+        youngs, density, _ = self.transmitted_bar
+        return bar_wave_speed(youngs, density)
 
     @property
     def wave_speed_m_s(self) -> float:
@@ -127,9 +191,16 @@ class SyntheticSpec:
             return self.record_duration_s
         # Everything of interest happens at the faces within ~1.3 pulse lengths of the
         # arrival; the reflected and transmitted gauges see it up to max(a)/c0 later.
-        longest_trip = max(self.incident_gauge_distance_m, self.transmitted_gauge_distance_m)
-        return (self.face_arrival_s + 1.3 * self.pulse_duration_s + self.transmitted_delay_s
-                + longest_trip / self.wave_speed_m_s)
+        longest_trip = max(self.incident_gauge_distance_m / self.wave_speed_m_s,
+                           self.transmitted_gauge_distance_m / self.transmitted_wave_speed_m_s)
+        duration = (self.face_arrival_s + 1.3 * self.pulse_duration_s + self.transmitted_delay_s
+                    + longest_trip)
+        if self.second_passage_fraction > 0.0:
+            # up to the end of the second pass's reflection at the incident gauge
+            duration = max(duration, self.incident_gauge_arrival_s + 1.3 * self.pulse_duration_s
+                           + 2.0 * (self.incident_bar_length_m + self.incident_gauge_distance_m)
+                           / self.wave_speed_m_s)
+        return duration
 
 
 @dataclass(frozen=True)
@@ -188,11 +259,16 @@ class SyntheticTruth:
     def _axial_stiffness(self):
         return bar_area(self.spec.bar_diameter_m) * self.spec.bar_youngs_modulus_Pa
 
+    def _transmitted_axial_stiffness(self):
+        youngs, _, diameter = self.spec.transmitted_bar
+        return bar_area(diameter) * youngs
+
     def reflected_face(self, time_s):
+        """(Without dispersion: with it, the face waves are the dispersed ones.)"""
         return -self.p1(time_s) / self._axial_stiffness() - self.incident_face(time_s)
 
     def transmitted_face(self, time_s):
-        return -self.p2(time_s) / self._axial_stiffness()
+        return -self.p2(time_s) / self._transmitted_axial_stiffness()
 
     # -- scalar answers
     @property
@@ -225,15 +301,54 @@ class SyntheticTruth:
         }
 
 
+def _first_pass(spec: SyntheticSpec, truth: SyntheticTruth, time_s):
+    """The three gauge records of the first passage of the waves."""
+    delay_i = spec.incident_gauge_distance_m / spec.wave_speed_m_s
+    delay_t = spec.transmitted_gauge_distance_m / spec.transmitted_wave_speed_m_s
+    if not spec.dispersive_bars:
+        incident = truth.incident_face(time_s + delay_i) + truth.reflected_face(time_s - delay_i)
+        transmitted = truth.transmitted_face(time_s - delay_t)
+        return incident, transmitted, truth.specimen_strain(time_s)
+    from .dispersion import FORWARD, PochhammerChreeDispersion
+
+    steps = np.diff(time_s)
+    if time_s.size < 2 or np.ptp(steps) > 1e-9 * steps.mean():
+        raise ValueError("dispersive_bars needs a uniform time grid")
+    dt = float(steps.mean())
+    nu = spec.bar_poisson_ratio
+    bar_i = PochhammerChreeDispersion(nu, 0.5 * spec.bar_diameter_m, spec.wave_speed_m_s)
+    _, _, diameter_t = spec.transmitted_bar
+    bar_t = PochhammerChreeDispersion(nu, 0.5 * diameter_t, spec.transmitted_wave_speed_m_s)
+    a_i, a_t = spec.incident_gauge_distance_m, spec.transmitted_gauge_distance_m
+    # The half sine passes the incident gauge undispersed and reaches the face dispersed over
+    # a_i (sample j of `at_face` is the face wave at t_j + delay_i); P1 is the closed form, so
+    # the reflected face wave is what is left, and it disperses on its way to the gauge.
+    at_gauge = truth.incident_face(time_s + delay_i)
+    at_face = bar_i.propagate(at_gauge, dt, a_i, FORWARD)
+    reflected_face = (-truth.p1(time_s - delay_i) / truth._axial_stiffness()
+                      - np.interp(time_s - 2.0 * delay_i, time_s, at_face, left=0.0))
+    incident = at_gauge + bar_i.propagate(reflected_face, dt, a_i, FORWARD)
+    transmitted = bar_t.propagate(truth.transmitted_face(time_s - delay_t), dt, a_t, FORWARD)
+    return incident, transmitted, truth.specimen_strain(time_s)
+
+
 def gauge_signals(spec: SyntheticSpec, time_s):
     """The three noise-free gauge records (incident, transmitted, specimen) at ``time_s``."""
     truth = SyntheticTruth(spec)
     time_s = np.asarray(time_s, dtype=float)
-    delay_i = spec.incident_gauge_distance_m / spec.wave_speed_m_s
-    delay_t = spec.transmitted_gauge_distance_m / spec.wave_speed_m_s
-    incident = truth.incident_face(time_s + delay_i) + truth.reflected_face(time_s - delay_i)
-    transmitted = truth.transmitted_face(time_s - delay_t)
-    return incident, transmitted, truth.specimen_strain(time_s)
+    incident, transmitted, specimen = _first_pass(spec, truth, time_s)
+    if spec.second_passage_fraction > 0.0:
+        # The reflected wave comes back from the striker end as a second incident pass (and
+        # reflects again), 2L/c0 after the first; the transmitted wave returns inverted from
+        # the free far end of its bar. Shifted copies of the first pass, scaled.
+        f = spec.second_passage_fraction
+        round_trip_i = 2.0 * spec.incident_bar_length_m / spec.wave_speed_m_s
+        back_t = (2.0 * (spec.transmitted_bar_length_m - spec.transmitted_gauge_distance_m)
+                  / spec.transmitted_wave_speed_m_s)
+        incident = incident + f * np.interp(time_s - round_trip_i, time_s, incident, left=0.0)
+        transmitted = transmitted - f * np.interp(time_s - back_t, time_s, transmitted,
+                                                  left=0.0)
+    return incident, transmitted, specimen
 
 
 def make_synthetic_test(spec: Optional[SyntheticSpec] = None):
@@ -254,6 +369,10 @@ def make_synthetic_test(spec: Optional[SyntheticSpec] = None):
         incident_gauge_distance_m=spec.incident_gauge_distance_m,
         transmitted_gauge_distance_m=spec.transmitted_gauge_distance_m,
         strain_rate_per_s=spec.nominal_strain_rate_per_s,
+        bar_poisson_ratio=spec.bar_poisson_ratio,
+        transmitted_bar_youngs_modulus_Pa=spec.transmitted_bar_youngs_modulus_Pa,
+        transmitted_bar_density_kg_m3=spec.transmitted_bar_density_kg_m3,
+        transmitted_bar_diameter_m=spec.transmitted_bar_diameter_m,
     )
     test = ShpbTest(setup=setup, time_s=time_s, incident_bar_strain=signals[0],
                     transmitted_bar_strain=signals[1], specimen_strain=signals[2])
