@@ -96,9 +96,9 @@ class ReductionOptions:
         if not 0.0 < self.align_tolerance < 0.5:
             raise ValueError(f"align_tolerance is a fraction between 0 and 0.5, got "
                              f"{self.align_tolerance!r}")
-        if not 0.0 <= self.passage_margin <= 1.0:
-            raise ValueError(f"passage_margin is a fraction of the pulse duration between 0 "
-                             f"and 1, got {self.passage_margin!r}")
+        if not (math.isfinite(self.passage_margin) and self.passage_margin >= 0.0):
+            raise ValueError(f"passage_margin is a fraction of the pulse duration, >= 0; got "
+                             f"{self.passage_margin!r}")
 
     def to_json_dict(self) -> dict:
         values = dataclasses.asdict(self)

@@ -63,6 +63,12 @@ def _set_cell(column, value):
 _DELETE = object()
 
 
+def _to_volts(directory, gauge, **settings):
+    """Relabel one gauge column as volts and add the given test.json keys."""
+    _edit_csv_line(directory, 1, lambda line: line.replace(f"{gauge}_strain", f"{gauge}_V"))
+    _edit_json(directory, **settings)
+
+
 def _swap_times(directory):
     path = directory / "gauges.csv"
     lines = path.read_text().splitlines()
@@ -112,6 +118,40 @@ MALFORMED = {
                     ["gauges.csv", "no data rows"]),
     "too few rows": (lambda d: (d / "gauges.csv").write_text(
         ",".join(GAUGE_COLUMNS) + "\n0,0,0,0\n1e-7,0,0,0\n"), ["gauges.csv", "only 2 data rows"]),
+    # records in volts and their bridge settings
+    "volts without gauge factor": (lambda d: _to_volts(d, "incident_bar"),
+                                   ["test.json", "missing key 'gauge_factor'", "incident_bar_V"]),
+    "unknown bridge": (lambda d: _to_volts(d, "specimen", gauge_factor=2.0, bridge="quarterly",
+                                           excitation_V=10.0),
+                       ["'bridge'", "quarter, half, full", "'quarterly'"]),
+    "full bridge without Poisson": (lambda d: _to_volts(d, "specimen", gauge_factor=2.0,
+                                                        bridge="full", excitation_V=10.0),
+                                    ["full bridge of the specimen gauge", "'poisson_ratio'"]),
+    "zero gain": (lambda d: _to_volts(d, "incident_bar", gauge_factor=2.0, bridge="half",
+                                      excitation_V=10.0, gain=0),
+                  ["'gain'", "must not be zero"]),
+    "string excitation": (lambda d: _to_volts(d, "incident_bar", gauge_factor=2.0,
+                                              bridge="half", excitation_V="10 V"),
+                          ["'excitation_V'", "must be a number", "'10 V'"]),
+    "bridge keys without volts": (lambda d: _edit_json(d, gauge_factor=2.0),
+                                  ["'gauge_factor'", "no gauge in volts"]),
+    "unknown key in a gauge object": (lambda d: _to_volts(d, "specimen", specimen_gauge={"gf": 2}),
+                                      ["unknown key 'gf' in 'specimen_gauge'"]),
+    "volts beyond the bridge": (lambda d: _to_volts(d, "incident_bar", gauge_factor=2.0,
+                                                    bridge="quarter", excitation_V=1e-3, gain=1),
+                                ["gauges.csv", "'incident_bar_V'", "beyond what a quarter bridge"]),
+    "bad units": (lambda d: _edit_csv_line(d, 1, lambda line: line.replace(
+        "specimen_strain", "specimen_mV")), ["header must be exactly", "_V instead of"]),
+    # bar properties
+    "Poisson's ratio out of range": (lambda d: _edit_json(d, bar_poisson_ratio=0.7),
+                                     ["'bar_poisson_ratio'", "Poisson's ratio", "0.7"]),
+    "negative transmitted modulus": (lambda d: _edit_json(d, transmitted_bar_youngs_modulus_Pa=-1),
+                                     ["'transmitted_bar_youngs_modulus_Pa'", "positive"]),
+    "one bar's override only": (lambda d: _edit_json(d, bar_diameter_m=_DELETE,
+                                                     incident_bar_diameter_m=0.02),
+                                ["missing required key 'bar_diameter_m'",
+                                 "or both 'incident_bar_diameter_m' and "
+                                 "'transmitted_bar_diameter_m'"]),
 }
 
 
@@ -207,3 +247,25 @@ def test_malformed_summary(tmp_path, content, fragments):
     message = str(pytest.raises(DataFormatError, load_summary, tmp_path / "tests.csv").value)
     for fragment in fragments:
         assert fragment in message, f"{fragment!r} not in {message!r}"
+
+
+# --------------------------------------------------------------------------- the two bars
+
+
+def test_each_bar_has_its_own_properties(make_test_dir):
+    directory, _ = make_test_dir()
+    _edit_json(directory, bar_youngs_modulus_Pa=_DELETE, incident_bar_youngs_modulus_Pa=200e9,
+               transmitted_bar_youngs_modulus_Pa=70e9, transmitted_bar_density_kg_m3=2700.0,
+               bar_poisson_ratio=0.29, transmitted_bar_poisson_ratio=0.33)
+    setup = load_test(directory).setup
+    incident, transmitted = setup.incident_bar, setup.transmitted_bar
+    assert (incident.youngs_modulus_Pa, incident.density_kg_m3, incident.poisson_ratio) == \
+        (200e9, 7850.0, 0.29)
+    assert (transmitted.youngs_modulus_Pa, transmitted.density_kg_m3, transmitted.diameter_m,
+            transmitted.poisson_ratio) == (70e9, 2700.0, 0.019, 0.33)
+    assert transmitted.wave_speed_m_s == pytest.approx((70e9 / 2700.0) ** 0.5)
+    # without bar_youngs_modulus_Pa the shared field holds the incident bar's
+    assert setup.bar_youngs_modulus_Pa == 200e9
+    written = setup.to_json_dict()
+    assert written["transmitted_bar_density_kg_m3"] == 2700.0
+    assert "incident_bar_density_kg_m3" not in written

@@ -135,3 +135,22 @@ def test_truth_peak_is_the_chosen_one_without_delay():
     truth = SyntheticTruth(SyntheticSpec(peak_stress_MPa=321.0, time_to_peak_s=33e-6))
     assert truth.peak_stress_MPa == pytest.approx(321.0, rel=1e-9)
     assert truth.time_to_peak_s == pytest.approx(33e-6, rel=1e-6)
+
+
+def test_curved_foot_of_a_bent_edge():
+    """The reflected wave of a 230 MPa synthetic test bends up from its foot (the incident
+    wave minus a rising force): a line through 2-20% of its peak puts the foot 0.7 us late,
+    the cubic of the measured alignment 0.02 us; a straight-ish edge gives a slope ratio
+    near 1, an edge that starts flat a small one."""
+    spec = SyntheticSpec(peak_stress_MPa=230.0)
+    test, _ = make_synthetic_test(spec)
+    separation = separate_incident_reflected(test.time_s, test.incident_bar_strain, 0.6, C0_STEEL)
+    true_foot = spec.incident_gauge_arrival_s + 2 * 0.6 / C0_STEEL
+    line = detect_pulse_foot(test.time_s, separation.reflected, 150e-6)
+    cubic = detect_pulse_foot(test.time_s, separation.reflected, 150e-6, curved=True)
+    assert line.foot_time_s - true_foot > 0.5e-6
+    assert cubic.foot_time_s == pytest.approx(true_foot, abs=50e-9)
+    assert cubic.foot_slope_ratio > 0.8
+    t = np.arange(2000) * 0.1e-6
+    flat = np.where(t > 50e-6, ((t - 50e-6) / 50e-6) ** 3, 0.0)     # starts with zero slope
+    assert detect_pulse_foot(t, flat, 100e-6, curved=True).foot_slope_ratio < 0.2
