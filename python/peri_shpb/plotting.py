@@ -114,13 +114,13 @@ def plot_fig9_stress(reduction: Reduction, path, dpi: int = 150) -> Path:
     shown = (t_us >= start - 0.05 * (end - start)) & (t_us <= end)
     diameter, thickness = reduction.specimen_geometry_m
     fig, ax = plt.subplots(figsize=(7.0, 4.6))
-    for force, label, style in ((reduction.P1_N, "from P1 (incident face)", dict(
-            color="tab:blue", ls="--")), (reduction.P2_N, "from P2 (transmitted face)", dict(
-            color="tab:green", ls="--"))):
-        ax.plot(t_us[shown], splitting_stress_MPa(force, diameter, thickness)[shown], lw=1.2,
-                label=r"$2P/(\pi D B)$ " + label, **style)
-    ax.plot(t_us[shown], reduction.stress_MPa[shown], color="black", lw=1.8,
+    # the mean underneath, wide and light, so that P1 and P2 show on it where they part
+    ax.plot(t_us[shown], reduction.stress_MPa[shown], color="0.55", lw=3.0, zorder=1,
             label=r"$\sigma_{ST}$, " + LOAD_LABELS[reduction.options.load])
+    for force, label, colour in ((reduction.P1_N, "from P1 (incident face)", "tab:blue"),
+                                 (reduction.P2_N, "from P2 (transmitted face)", "tab:green")):
+        ax.plot(t_us[shown], splitting_stress_MPa(force, diameter, thickness)[shown], lw=1.1,
+                color=colour, ls="--", zorder=2, label=r"$2P/(\pi D B)$ " + label)
     peak_us = reduction.time_to_peak_s * 1e6
     ax.plot([peak_us], [reduction.peak_stress_MPa], "o", color="tab:orange",
             label=f"peak {reduction.peak_stress_MPa:.1f} MPa at {peak_us:.1f} $\\mu$s")
