@@ -264,7 +264,7 @@ def _bridge_values(json_path: Path, raw: dict, where: str = "") -> dict:
             continue
         if key == "bridge":
             if raw[key] not in BRIDGES:
-                name = f"'bridge'" + (f" of '{where}'" if where else "")
+                name = "'bridge'" + (f" of '{where}'" if where else "")
                 raise DataFormatError(f"{json_path}: key {name} must be one of "
                                       f"{', '.join(BRIDGES)}, got {raw[key]!r}")
             values[key] = raw[key]

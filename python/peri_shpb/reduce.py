@@ -401,7 +401,7 @@ def _measured_travel_times(time_s, incident, reflected, transmitted, nominal_i, 
     return incident_foot, travel_i, travel_t
 
 
-def _dispersion_correction(bar, distance_m, what):
+def _dispersion_correction(bar, what):
     from .dispersion import PochhammerChreeDispersion
 
     if bar.poisson_ratio is None:
@@ -468,10 +468,8 @@ def reduce_test(test: ShpbTest, options: Optional[ReductionOptions] = None) -> R
         # relieved of (reflected, transmitted: backward, face to gauge) the dispersion of its
         # travel; the 1D transit a/c0 is left to the shift below, as in fix shpb/bar.
         interval = uniform_interval(time_s, "the dispersion correction")
-        bar_i = _dispersion_correction(incident_bar, setup.incident_gauge_distance_m,
-                                       "incident bar")
-        bar_t = _dispersion_correction(transmitted_bar, setup.transmitted_gauge_distance_m,
-                                       "transmitted bar")
+        bar_i = _dispersion_correction(incident_bar, "incident bar")
+        bar_t = _dispersion_correction(transmitted_bar, "transmitted bar")
         a_i, a_t = setup.incident_gauge_distance_m, setup.transmitted_gauge_distance_m
         incident_wave = bar_i.propagate_record(incident_wave, interval, a_i, FORWARD)
         reflected_wave = bar_i.propagate_record(reflected_wave, interval, a_i, BACKWARD)

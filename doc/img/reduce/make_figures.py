@@ -12,8 +12,6 @@ second_passage.png: what the first-passage window keeps out; dispersion.png: a d
 import sys
 from pathlib import Path
 
-import numpy as np
-
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[2] / "python"))
 
