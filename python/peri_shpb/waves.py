@@ -24,6 +24,8 @@ from .errors import ReductionError
 # The pre-trigger baseline is only trusted when it holds at least this many samples;
 # with fewer, its median would be dominated by a handful of noisy values.
 MIN_BASELINE_SAMPLES = 16
+CURVED_FOOT_ORDER = 3             # a cubic through the rising edge (curved=True)
+CURVED_FOOT_FIT_HI = 0.25         # ... between the threshold and this fraction of the peak
 
 
 def bar_wave_speed(youngs_modulus_Pa: float, density_kg_m3: float) -> float:
@@ -47,6 +49,9 @@ class PulseFoot:
     polarity: float         # -1.0 for a compressive (tension-positive) pulse
     peak_magnitude: float
     threshold_fraction: float
+    # slope of the fitted edge at the foot over its mean slope from the foot up to the fit's
+    # top: 1 for a straight edge, near 0 for one that starts flat (a foot hard to place)
+    foot_slope_ratio: float = math.nan
 
 
 def _first_true(mask: np.ndarray) -> int:
@@ -55,7 +60,8 @@ def _first_true(mask: np.ndarray) -> int:
 
 
 def detect_pulse_foot(time_s, signal, search_span_s: float, threshold_fraction: float = 0.02,
-                      foot_fit_hi_fraction: float = 0.2) -> PulseFoot:
+                      foot_fit_hi_fraction: float = 0.2, what: str = "incident gauge",
+                      curved: bool = False) -> PulseFoot:
     """Locate the first pulse in ``signal`` (already baseline-corrected).
 
     Robust to noise in three ways: the pulse is first found at 50% of the record's
@@ -64,14 +70,16 @@ def detect_pulse_foot(time_s, signal, search_span_s: float, threshold_fraction: 
     *backwards* from that peak, so isolated noise spikes before the pulse cannot
     trigger it. The foot is the zero of a least-squares line through the rising edge
     between ``threshold_fraction`` and ``foot_fit_hi_fraction`` of the peak, because the
-    threshold crossing itself is late by a fixed fraction of the rise time.
+    threshold crossing itself is late by a fixed fraction of the rise time. ``curved``: the
+    root of a cubic through the edge up to CURVED_FOOT_FIT_HI of the peak instead (the
+    measured alignment's feet, where an edge that bends matters).
     """
     time_s = np.asarray(time_s, dtype=float)
     signal = np.asarray(signal, dtype=float)
     magnitude = np.abs(signal)
     record_peak = magnitude.max()
     if record_peak <= 0.0:
-        raise ReductionError("the incident gauge signal is identically zero")
+        raise ReductionError(f"the {what} signal is identically zero")
 
     rough = _first_true(magnitude >= 0.5 * record_peak)
     polarity = 1.0 if signal[rough] > 0.0 else -1.0
@@ -85,32 +93,53 @@ def detect_pulse_foot(time_s, signal, search_span_s: float, threshold_fraction: 
     below_before_peak = np.nonzero(aligned[: peak_index + 1] < threshold)[0]
     if below_before_peak.size == 0:
         raise ReductionError(
-            "the incident gauge record starts after the incident pulse has arrived: "
+            f"the {what} record starts after the {what.split()[0]} pulse has arrived: "
             "a pre-trigger part below the detection threshold is needed")
     threshold_index = int(below_before_peak[-1]) + 1
 
     end_after_peak = _first_true(aligned[peak_index:] < threshold)
     end_index = peak_index + end_after_peak if end_after_peak >= 0 else -1
 
-    foot_time = _extrapolate_foot(time_s, aligned, threshold_index, peak_index, threshold,
-                                  foot_fit_hi_fraction * peak)
+    if curved:
+        foot_fit_hi_fraction = max(foot_fit_hi_fraction, CURVED_FOOT_FIT_HI)
+    foot_time, slope_ratio = _extrapolate_foot(time_s, aligned, threshold_index, peak_index,
+                                               threshold, foot_fit_hi_fraction * peak, curved)
     return PulseFoot(foot_time_s=foot_time, threshold_index=threshold_index,
                      peak_index=peak_index, end_index=end_index, polarity=polarity,
-                     peak_magnitude=float(peak), threshold_fraction=threshold_fraction)
+                     peak_magnitude=float(peak), threshold_fraction=threshold_fraction,
+                     foot_slope_ratio=slope_ratio)
 
 
-def _extrapolate_foot(time_s, aligned, threshold_index, peak_index, lo_level, hi_level):
+def _extrapolate_foot(time_s, aligned, threshold_index, peak_index, lo_level, hi_level,
+                      curved=False):
     edge = np.arange(threshold_index, peak_index + 1)
     edge = edge[aligned[edge] <= hi_level]
+    if curved and edge.size >= 4:
+        # A cubic through the edge: its root next to the threshold crossing is the foot of
+        # an edge that bends (a reflected wave, a quarter-sine force), where a line's zero
+        # is off by a good part of a microsecond (0.7 us on the reflected wave of a 230 MPa
+        # synthetic test; 0.02 us with the cubic).
+        t_ref = time_s[threshold_index]
+        coefficients = np.polyfit(time_s[edge] - t_ref, aligned[edge], CURVED_FOOT_ORDER)
+        roots = np.roots(coefficients)
+        roots = roots[np.isreal(roots)].real
+        earliest = time_s[0] - t_ref
+        roots = roots[(roots <= 0.0) & (roots >= earliest)]
+        if roots.size:
+            root = roots.max()
+            top = time_s[edge[-1]] - t_ref
+            mean_slope = np.polyval(coefficients, top) / (top - root)
+            return (float(t_ref + root),
+                    float(np.polyval(np.polyder(coefficients), root) / mean_slope))
     if edge.size >= 2:
         slope, intercept = np.polyfit(time_s[edge], aligned[edge], 1)
         if slope > 0.0:
             foot = -intercept / slope
             # Never later than the first above-threshold sample, never before the record.
-            return float(np.clip(foot, time_s[0], time_s[threshold_index]))
+            return float(np.clip(foot, time_s[0], time_s[threshold_index])), 1.0
     # Too steep an edge to fit (or noise made the slope useless): the last sample below
     # threshold is the latest time at which the pulse can have started.
-    return float(time_s[threshold_index - 1])
+    return float(time_s[threshold_index - 1]), math.nan
 
 
 def record_baseline(signal, time_s, before_time_s: float) -> float:
@@ -225,3 +254,34 @@ def moving_average(time_s, signal, width_s: float) -> np.ndarray:
         return signal
     padded = np.pad(signal, (width // 2, width - 1 - width // 2), mode="edge")
     return np.convolve(padded, np.ones(width) / width, mode="valid")
+
+
+def uniform_interval(time_s, what: str) -> float:
+    """The sampling interval of a uniformly sampled record, or ReductionError naming ``what``
+    needs it. Steps may jitter by 1% (times printed with few digits by a scope)."""
+    time_s = np.asarray(time_s, dtype=float)
+    interval = (time_s[-1] - time_s[0]) / (time_s.size - 1)
+    steps = np.diff(time_s)
+    if np.max(np.abs(steps - interval)) > 0.01 * interval:
+        raise ReductionError(
+            f"{what} needs a uniformly sampled record, but the time_s steps of gauges.csv "
+            f"range from {steps.min():.6g} s to {steps.max():.6g} s")
+    return float(interval)
+
+
+def lowpass(time_s, signal, cutoff_Hz: float, order: int = 4) -> np.ndarray:
+    """Zero-phase Butterworth low-pass (scipy.signal.butter + sosfiltfilt): run forward and
+    backward, so no time shift and a gain of |H|^2, 1/2 at the cutoff."""
+    from scipy.signal import butter, sosfiltfilt
+
+    interval = uniform_interval(time_s, "the low-pass filter")
+    nyquist = 0.5 / interval
+    if not 0.0 < cutoff_Hz < nyquist:
+        raise ReductionError(
+            f"low-pass cutoff {cutoff_Hz:g} Hz must be above 0 and below the Nyquist frequency "
+            f"{nyquist:g} Hz of the record (sampling interval {interval:g} s)")
+    sos = butter(order, cutoff_Hz, btype="low", fs=1.0 / interval, output="sos")
+    try:
+        return sosfiltfilt(sos, np.asarray(signal, dtype=float))
+    except ValueError as err:     # a record shorter than the filter's edge padding
+        raise ReductionError(f"low-pass filter: {err}") from None
