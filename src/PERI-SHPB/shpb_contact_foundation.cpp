@@ -9,38 +9,16 @@
 #include "shpb_contact_law.h"
 
 #include <stdexcept>
-#include <string>
 
 namespace PeriShpb {
-
-namespace {
-
-  class FoundationContact : public ContactLaw {
-   public:
-    explicit FoundationContact(double k) : k_(k) {}
-    std::string name() const override { return "foundation"; }
-    ContactSupport support() const override { return ContactSupport::TrueSurface; }
-    double traction(double g) const override { return g > 0.0 ? k_ * g : 0.0; }
-    double stiffness(double g) const override { return g > 0.0 ? k_ : 0.0; }
-    double energy(double g) const override { return g > 0.0 ? 0.5 * k_ * g * g : 0.0; }
-    std::vector<double> coefficients() const override { return {k_}; }
-    std::string summary() const override
-    {
-      return "foundation: pressure K g on the true surface, K = " + std::to_string(k_) + " Pa/m";
-    }
-
-   private:
-    double k_;
-  };
-
-}    // namespace
 
 std::unique_ptr<ContactLaw> make_foundation_contact(const std::vector<double> &args,
                                                     const ContactSetting &)
 {
   if (!(args[0] > 0.0))
     throw std::invalid_argument("contact foundation K: K must be > 0 (Pa/m)");
-  return std::make_unique<FoundationContact>(args[0]);
+  return std::make_unique<LinearContactLaw>("foundation", ContactSupport::TrueSurface, args[0],
+                                            "pressure K g on the true surface, K (Pa/m) = ");
 }
 
 }    // namespace PeriShpb

@@ -21,6 +21,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace PeriShpb {
@@ -55,6 +56,29 @@ class ContactLaw {
   virtual std::vector<double> coefficients() const = 0;
   // one line for the log: the law, its equation and its resolved coefficients
   virtual std::string summary() const = 0;
+};
+
+// A traction linear in the penetration, q = K g: the shared body of laws that differ only in
+// their support and units (penalty on particle centres, foundation on the true surface).
+class LinearContactLaw : public ContactLaw {
+ public:
+  LinearContactLaw(std::string name, ContactSupport support, double k, std::string what) :
+      name_(std::move(name)), support_(support), k_(k), what_(std::move(what))
+  {
+  }
+  std::string name() const override { return name_; }
+  ContactSupport support() const override { return support_; }
+  double traction(double g) const override { return g > 0.0 ? k_ * g : 0.0; }
+  double stiffness(double g) const override { return g > 0.0 ? k_ : 0.0; }
+  double energy(double g) const override { return g > 0.0 ? 0.5 * k_ * g * g : 0.0; }
+  std::vector<double> coefficients() const override { return {k_}; }
+  std::string summary() const override { return name_ + ": " + what_ + std::to_string(k_); }
+
+ private:
+  std::string name_;
+  ContactSupport support_;
+  double k_;
+  std::string what_;
 };
 
 // The registry (shpb_contact_laws.def): names, and the number of arguments each takes.

@@ -9,32 +9,8 @@
 #include "shpb_contact_law.h"
 
 #include <stdexcept>
-#include <string>
 
 namespace PeriShpb {
-
-namespace {
-
-  class PenaltyContact : public ContactLaw {
-   public:
-    explicit PenaltyContact(double k) : k_(k) {}
-    std::string name() const override { return "penalty"; }
-    ContactSupport support() const override { return ContactSupport::ParticleCentres; }
-    double traction(double g) const override { return g > 0.0 ? k_ * g : 0.0; }
-    double stiffness(double g) const override { return g > 0.0 ? k_ : 0.0; }
-    double energy(double g) const override { return g > 0.0 ? 0.5 * k_ * g * g : 0.0; }
-    std::vector<double> coefficients() const override { return {k_}; }
-    std::string summary() const override
-    {
-      return "penalty: force density K g on particle centres, K = " + std::to_string(k_) +
-          " N/m^4";
-    }
-
-   private:
-    double k_;
-  };
-
-}    // namespace
 
 std::unique_ptr<ContactLaw> make_penalty_contact(const std::vector<double> &args,
                                                  const ContactSetting &setting)
@@ -46,7 +22,8 @@ std::unique_ptr<ContactLaw> make_penalty_contact(const std::vector<double> &args
       throw std::invalid_argument("contact penalty 0 needs the specimen's density and dt");
     k = 0.1 * setting.density / (setting.time_step * setting.time_step);
   }
-  return std::make_unique<PenaltyContact>(k);
+  return std::make_unique<LinearContactLaw>("penalty", ContactSupport::ParticleCentres, k,
+                                            "force density K g on particle centres, K (N/m^4) = ");
 }
 
 }    // namespace PeriShpb
