@@ -44,7 +44,7 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     dispersion_diameter(0.0), poisson_dispersion(0.3), pulse_at(-1.0), face0(0.0),
     face_given(0), center{0.0, 0.0}, center_given(0), law_name("penalty"), law_args{0.0},
     specimen_youngs(0.0), specimen_poisson(0.25), ramp(0.0), points_per_spacing(4.0),
-    spread(1.5), spread_length(0.0), sector(30.0), force_peak(0.0), width_moment(0.0), width_extent(0.0),
+    spread(2.0), spread_length(0.0), sector(30.0), force_peak(0.0), width_moment(0.0), width_extent(0.0),
     lead(-1.0), output_each_run(1), geometry_done(0), ff_steps(0), ff_done(0), offset(0.0),
     force_last(0.0), contact_energy(0.0), ncontact(0.0)
 {

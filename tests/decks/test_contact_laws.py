@@ -41,7 +41,7 @@ def read_contact(path):
 
 def test_hertz_width_and_pressure_follow_hertz(tmp_path):
     """Elastic disc pressed to 51 kN: the loaded half-width (second moment of the load,
-    2 sqrt(<t^2>)) within 30% of Hertz's a = sqrt(4 P R / (pi B E*)), the points' tractions
+    2 sqrt(<t^2>)) within 25% of Hertz's a = sqrt(4 P R / (pi B E*)), the points' tractions
     E* sqrt(g / 2R), the load they carry the bar force, and the width growing with the load
     as Hertz's does (a ~ sqrt(P), not fixed by the lattice)."""
     res = run_ok(disc_deck(after="fix_modify inc write_contact contact.csv"), tmp_path)
@@ -50,9 +50,10 @@ def test_hertz_width_and_pressure_follow_hertz(tmp_path):
     hertz = np.sqrt(4 * force / 0.005 * 0.005 / (math.pi * E_STAR))
     loaded = force > 0.3 * force.max()
     ratio = width[loaded] / hertz[loaded]
-    # measured 1.04-1.27 at this coarse grid (dx 0.5 mm, the Hertz half-width is 1.3 dx); the
-    # finer grids of bench/bench_contact_convergence.py are closer (doc/fix_shpb_bar.rst)
-    assert np.all(np.abs(ratio - 1) < 0.30), ratio
+    # measured 1.02-1.17 at this coarse grid (dx 0.5 mm: the Hertz half-width is 1.3 dx;
+    # 1.04-1.27 with a kernel of 1.5 spacings); printed for the CI log
+    print("width / Hertz:", np.round(ratio, 3))
+    assert np.all(np.abs(ratio - 1) < 0.25), ratio
     # the width follows sqrt(P): over a 3x rise of the load it grows, as Hertz's does
     assert width[loaded][-1] > 1.4 * width[loaded][0]
     c = read_contact(tmp_path / "contact.csv")
