@@ -1,0 +1,54 @@
+"""--horizon and --contact: the discretisation besides the spacing, checked before any run,
+and the run directories that keep discretisations apart (issue 12)."""
+
+import pytest
+
+from peri_shpb import cli
+from peri_shpb.errors import PeriShpbError
+from peri_shpb.simulate import discretisation_tag, discretisation_variables
+
+
+def test_variables_of_a_discretisation():
+    assert discretisation_variables(4e-4, None, "penalty") == dict(
+        dx=4e-4, horizon=0, contact_law="penalty")
+    assert discretisation_variables(3e-4, 1.2e-3, "hertz") == dict(
+        dx=3e-4, horizon=1.2e-3, contact_law="hertz")
+
+
+@pytest.mark.parametrize("horizon, contact, message", [
+    (1.2e-3, "glue", "unknown contact 'glue': use penalty, hertz"),
+    (1.2, "hertz", "give the horizon in m"),             # mm given for m
+    (float("nan"), "hertz", "give the horizon in m"),
+    (-1e-3, "penalty", "give the horizon in m"),
+    (2e-4, "hertz", "below the spacing"),
+])
+def test_bad_discretisation_is_refused(horizon, contact, message):
+    with pytest.raises(PeriShpbError, match=message):
+        discretisation_variables(4e-4, horizon, contact)
+
+
+def test_run_directories_keep_discretisations_apart():
+    tags = {discretisation_tag("default", h, c)
+            for h in (None, 1.2e-3, 0.6e-3) for c in ("penalty", "hertz")}
+    assert len(tags) == 6
+    assert discretisation_tag("default", None, "penalty") == "default"   # old caches still fit
+    assert discretisation_tag("quick", 1.2e-3, "hertz") == "quick-h1.2mm-hertz"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["simulate", "--rate", "13.48", "--out", "x", "--horizon", "3"], "give the horizon in m"),
+    (["study", "--out", "x", "--horizon", "1e-5", "--rates", "13.48,53.61"],
+     "below the spacing"),
+    (["diagnose", "x", "--out", "y", "--horizon", "9"], "give the horizon in m"),
+])
+def test_cli_refuses_a_bad_horizon_before_running(tmp_path, capsys, argv, message):
+    argv = [a if a not in ("x", "y") else str(tmp_path / a) for a in argv]
+    assert cli.main(argv) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_cli_refuses_an_unknown_contact(capsys):
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["simulate", "--rate", "13.48", "--out", "x", "--contact", "glue"])
+    assert stop.value.code == 2
+    assert "invalid choice: 'glue'" in capsys.readouterr().err
