@@ -397,10 +397,23 @@ int FixShpbBar::setmask()
 
 void FixShpbBar::init()
 {
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "Fix shpb/bar does not work with run_style respa (it acts in post_force, "
+                      "which respa does not call): use run_style verlet");
   int nincident = 0;
   for (auto *f : modify->get_fix_by_style("^shpb/bar$")) {
     auto *other = dynamic_cast<FixShpbBar *>(f);
-    if (other && other->incident()) nincident++;
+    if (!other) continue;
+    if (other->incident()) nincident++;
+    if (other == this) continue;
+    // a test is one bar on each side of the specimen, along one axis
+    if (other->axis != axis)
+      error->all(FLERR, "Fix shpb/bar {} lies along {}, fix shpb/bar {} along {}: both bars of a "
+                        "test lie along one axis", id, "xyz"[axis], other->id, "xyz"[other->axis]);
+    if (other->side == side)
+      error->all(FLERR, "Fix shpb/bar {} and {} are both on the {} side of the specimen: the "
+                        "incident and the transmitted bar face each other (side lo / hi)",
+                 id, other->id, side > 0 ? "lo" : "hi");
   }
   if (nincident > 1) error->all(FLERR, "Fix shpb/bar: only one incident bar may be defined");
   if (!bar) build_bar();
@@ -657,6 +670,17 @@ void FixShpbBar::setup(int /*vflag*/)
     if (atom->map_style == Atom::MAP_NONE)
       error->all(FLERR, "Fix shpb/bar needs an atom map (atom_modify map array or hash)");
     build_contact_points(spacing);
+    // the bar starts at rest against the specimen, not inside it
+    locate_points(side * face0);
+    const double deepest = *std::max_element(point_gap.begin(), point_gap.end());
+    const double tolerance = 1e-3 * MAX(spacing, 1e-12 * MAX(1.0, fabs(face0)));
+    if (deepest > tolerance)
+      error->all(FLERR, "Fix shpb/bar {}: the face at {} along {} lies inside the specimen (its "
+                        "contact points reach {} past it); put the face at or beyond the {}",
+                 id, face0, "xyz"[axis], deepest,
+                 law->support() == PeriShpb::ContactSupport::TrueSurface
+                     ? "pole of the surface"
+                     : "outermost specimen particle");
   }
 
   if (!ff_done) {

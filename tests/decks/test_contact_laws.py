@@ -184,3 +184,32 @@ fix             inc all shpb/bar incident y pulse halfsine 1e8 1e-5
 fix_modify      inc write_contact c.csv
 """, tmp_path)
     assert res.returncode > 0 and "no run yet, no contact points" in res.error, res.error
+
+
+LAYOUTS = {
+    # issue 17 item 4: layouts that make no physical sense are refused
+    "both bars on one side": (dict(transmitted_contact="side lo"),
+                              "are both on the lo side of the specimen"),
+    "face inside the specimen": (dict(contact="face -0.0045"),
+                                 "lies inside the specimen (its contact points reach"),
+    "face inside the surface": (dict(contact=f"{HERTZ} face -0.0045"),
+                                "put the face at or beyond the pole of the surface"),
+    "respa": (dict(extra="run_style respa 2 2"), "does not work with run_style respa"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(LAYOUTS))
+def test_bad_layout_gives_clear_error(tmp_path, name):
+    kwargs, expected = LAYOUTS[name]
+    kwargs.setdefault("transmitted_contact", "")
+    res = run(disc_deck(nsteps=5, **kwargs), tmp_path)
+    assert res.returncode > 0 and res.error, res.stdout[-400:]
+    assert expected in res.error, res.error
+
+
+def test_bars_on_two_axes_are_refused(tmp_path):
+    deck = disc_deck(nsteps=5, contact="", transmitted_contact="").replace(
+        "shpb/bar transmitted y", "shpb/bar transmitted x")
+    res = run(deck, tmp_path)
+    assert res.returncode > 0 and res.error
+    assert "both bars of a test lie along one axis" in res.error, res.error
