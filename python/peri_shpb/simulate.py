@@ -28,8 +28,9 @@ INCLUDE = ROOT / "examples" / "brazil" / "brazil.include"
 
 # particle spacing (m) of the disc, shared with `study`; the horizon is 3 dx unless given
 # (--horizon). Particles:
-# quick 3 487, default 6 357, fine 26 397, paper 119 170 (the paper used 120 000 elements).
-RESOLUTIONS = {"quick": 5e-4, "default": 4e-4, "fine": 2.5e-4, "paper": 1.5e-4}
+# quick 3 487, default 6 357, medium 14 909, fine 26 397, paper 119 170 (the paper used 120 000
+# elements); medium is 4 spacings to the default horizon of 1.2 mm (--horizon 1.2e-3).
+RESOLUTIONS = {"quick": 5e-4, "default": 4e-4, "medium": 3e-4, "fine": 2.5e-4, "paper": 1.5e-4}
 
 BAR = dict(bar_youngs_modulus_Pa=190e9, bar_density_kg_m3=7850.0, bar_diameter_m=0.019)
 SPECIMEN = dict(specimen_diameter_m=0.010, specimen_thickness_m=0.005)
