@@ -51,6 +51,7 @@ def main(argv=None):
                     runs=len(runs))
 
     items = [(r, t) for r in args.resolutions for t in tests]
+    progress.begin_stage("inversion", 6 * len(items))
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         rows = list(pool.map(invert, items))
     print(f"{'resolution':>10} {'dx mm':>6} {'rate':>6} {'G_c J/m2':>9} {'peak':>7} "

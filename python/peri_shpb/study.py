@@ -124,7 +124,7 @@ class Progress:
         self.done = self.reused = 0
         self.start = time.time()
         self.stage = ""
-        self.expected = 0
+        self.expected = self.stage_done = 0
 
     def begin_stage(self, name: str, expected_runs: int):
         self.stage, self.expected, self.stage_done = name, expected_runs, 0
