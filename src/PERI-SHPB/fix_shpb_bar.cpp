@@ -16,9 +16,9 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
-#include "modify.h"
 #include "math_const.h"
 #include "memory.h"
+#include "modify.h"
 #include "potential_file_reader.h"
 #include "tokenizer.h"
 #include "update.h"
@@ -43,19 +43,26 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), role(INCIDENT), axis(0), side(1), far_end(FAR_FREE), dispersion(0),
     dispersion_diameter(0.0), poisson_dispersion(0.3), pulse_at(-1.0), face0(0.0),
     face_given(0), center{0.0, 0.0}, center_given(0), law_name("penalty"), law_args{0.0},
-    specimen_youngs(0.0), specimen_poisson(0.25), ramp(0.0), points_per_spacing(4.0),
-    spread(2.0), spread_length(0.0), sector(30.0), force_peak(0.0), width_moment(0.0), width_extent(0.0),
+    specimen_youngs(0.0), specimen_poisson(0.25), ramp(0.0), points_per_spacing(4.0), spread(2.0),
+    spread_length(0.0), sector(30.0), force_peak(0.0), width_moment(0.0), width_extent(0.0),
     lead(-1.0), output_each_run(1), geometry_done(0), ff_steps(0), ff_done(0), offset(0.0),
     force_last(0.0), contact_energy(0.0), ncontact(0.0)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix shpb/bar (incident|transmitted x|y|z)", error);
-  if (strcmp(arg[3], "incident") == 0) role = INCIDENT;
-  else if (strcmp(arg[3], "transmitted") == 0) role = TRANSMITTED;
-  else error->all(FLERR, "Fix shpb/bar role must be 'incident' or 'transmitted', not '{}'", arg[3]);
-  if (strcmp(arg[4], "x") == 0) axis = 0;
-  else if (strcmp(arg[4], "y") == 0) axis = 1;
-  else if (strcmp(arg[4], "z") == 0) axis = 2;
-  else error->all(FLERR, "Fix shpb/bar axis must be x, y or z, not '{}'", arg[4]);
+  if (strcmp(arg[3], "incident") == 0)
+    role = INCIDENT;
+  else if (strcmp(arg[3], "transmitted") == 0)
+    role = TRANSMITTED;
+  else
+    error->all(FLERR, "Fix shpb/bar role must be 'incident' or 'transmitted', not '{}'", arg[3]);
+  if (strcmp(arg[4], "x") == 0)
+    axis = 0;
+  else if (strcmp(arg[4], "y") == 0)
+    axis = 1;
+  else if (strcmp(arg[4], "z") == 0)
+    axis = 2;
+  else
+    error->all(FLERR, "Fix shpb/bar axis must be x, y or z, not '{}'", arg[4]);
   if (axis == 2 && domain->dimension == 2) error->all(FLERR, "Fix shpb/bar axis z in a 2d run");
   side = (role == INCIDENT) ? 1 : -1;
 
@@ -76,9 +83,12 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     const std::string key = arg[iarg];
     if (key == "side") {
       need(2, "side");
-      if (strcmp(arg[iarg + 1], "lo") == 0) side = 1;
-      else if (strcmp(arg[iarg + 1], "hi") == 0) side = -1;
-      else error->all(FLERR, "Fix shpb/bar side must be lo or hi, not '{}'", arg[iarg + 1]);
+      if (strcmp(arg[iarg + 1], "lo") == 0)
+        side = 1;
+      else if (strcmp(arg[iarg + 1], "hi") == 0)
+        side = -1;
+      else
+        error->all(FLERR, "Fix shpb/bar side must be lo or hi, not '{}'", arg[iarg + 1]);
       iarg += 2;
     } else if (key == "file") {
       need(2, "file");
@@ -97,9 +107,12 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
       need(2, "pulse");
       pulse_kind = arg[iarg + 1];
       int n = 0;
-      if (pulse_kind == "halfsine") n = 2;
-      else if (pulse_kind == "trapezoid") n = 4;
-      else if (pulse_kind == "table") n = 1;
+      if (pulse_kind == "halfsine")
+        n = 2;
+      else if (pulse_kind == "trapezoid")
+        n = 4;
+      else if (pulse_kind == "table")
+        n = 1;
       else
         error->all(FLERR,
                    "Fix shpb/bar pulse must be 'halfsine AMP DURATION', 'trapezoid AMP RISE "
@@ -107,16 +120,20 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
                    pulse_kind);
       if (iarg + 2 + n > narg)
         utils::missing_cmd_args(FLERR, "fix shpb/bar pulse " + pulse_kind, error);
-      if (pulse_kind == "table") pulse_file = arg[iarg + 2];
+      if (pulse_kind == "table")
+        pulse_file = arg[iarg + 2];
       else
         for (int k = 0; k < n; k++)
           pulse_args.push_back(utils::numeric(FLERR, arg[iarg + 2 + k], false, lmp));
       iarg += 2 + n;
     } else if (key == "far_end") {
       need(2, "far_end");
-      if (strcmp(arg[iarg + 1], "free") == 0) far_end = FAR_FREE;
-      else if (strcmp(arg[iarg + 1], "nonreflecting") == 0) far_end = FAR_NONREFLECTING;
-      else error->all(FLERR, "Fix shpb/bar far_end must be free or nonreflecting");
+      if (strcmp(arg[iarg + 1], "free") == 0)
+        far_end = FAR_FREE;
+      else if (strcmp(arg[iarg + 1], "nonreflecting") == 0)
+        far_end = FAR_NONREFLECTING;
+      else
+        error->all(FLERR, "Fix shpb/bar far_end must be free or nonreflecting");
       far_end_given = 1;
       iarg += 2;
     } else if (key == "gauge") {
@@ -169,8 +186,10 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     } else if (key == "surface") {
       need(8, "surface cylinder DIM C1 C2 RADIUS LO HI");
       if (strcmp(arg[iarg + 1], "cylinder") != 0)
-        error->all(FLERR, "Fix shpb/bar surface: only 'cylinder DIM C1 C2 RADIUS LO HI' (as "
-                          "region cylinder takes them) is known, not '{}'", arg[iarg + 1]);
+        error->all(FLERR,
+                   "Fix shpb/bar surface: only 'cylinder DIM C1 C2 RADIUS LO HI' (as "
+                   "region cylinder takes them) is known, not '{}'",
+                   arg[iarg + 1]);
       const std::string dim = arg[iarg + 2];
       if (dim != "x" && dim != "y" && dim != "z")
         error->all(FLERR, "Fix shpb/bar surface cylinder: the axis must be x, y or z, not '{}'",
@@ -184,17 +203,20 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
       need(2, "flat");
       flat_deg = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (flat_deg < 0.0 || flat_deg >= 90.0)
-        error->all(FLERR, "Fix shpb/bar flat: the loading angle 2 alpha must be in [0, 90) "
-                          "degrees, got {}", flat_deg);
+        error->all(FLERR,
+                   "Fix shpb/bar flat: the loading angle 2 alpha must be in [0, 90) "
+                   "degrees, got {}",
+                   flat_deg);
       iarg += 2;
     } else if (key == "specimen") {
       need(3, "specimen YOUNGS POISSON");
       specimen_youngs = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       specimen_poisson = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
       if (specimen_youngs <= 0.0 || specimen_poisson <= -1.0 || specimen_poisson >= 0.5)
-        error->all(FLERR, "Fix shpb/bar specimen: Young's modulus must be > 0 (Pa) and "
-                          "Poisson's ratio in (-1, 0.5), got {} {}", specimen_youngs,
-                   specimen_poisson);
+        error->all(FLERR,
+                   "Fix shpb/bar specimen: Young's modulus must be > 0 (Pa) and "
+                   "Poisson's ratio in (-1, 0.5), got {} {}",
+                   specimen_youngs, specimen_poisson);
       iarg += 3;
     } else if (key == "ramp") {
       need(2, "ramp");
@@ -205,15 +227,19 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
       need(2, "points");
       points_per_spacing = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (points_per_spacing < 1.0 || points_per_spacing > 64.0)
-        error->all(FLERR, "Fix shpb/bar points (surface points per particle spacing) must be "
-                          "in [1, 64], got {}", points_per_spacing);
+        error->all(FLERR,
+                   "Fix shpb/bar points (surface points per particle spacing) must be "
+                   "in [1, 64], got {}",
+                   points_per_spacing);
       iarg += 2;
     } else if (key == "spread") {
       need(2, "spread");
       spread = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (spread < 0.75 || spread > 5.0)
-        error->all(FLERR, "Fix shpb/bar spread (kernel radius in particle spacings) must be in "
-                          "[0.75, 5], got {}", spread);
+        error->all(FLERR,
+                   "Fix shpb/bar spread (kernel radius in particle spacings) must be in "
+                   "[0.75, 5], got {}",
+                   spread);
       iarg += 2;
     } else if (key == "spread_length") {
       need(2, "spread_length");
@@ -326,16 +352,17 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
         pulse = std::make_unique<PeriShpb::Pulse>(
             PeriShpb::Pulse::half_sine(pulse_args[0], pulse_args[1]));
       else if (pulse_kind == "trapezoid")
-        pulse = std::make_unique<PeriShpb::Pulse>(PeriShpb::Pulse::trapezoid(
-            pulse_args[0], pulse_args[1], pulse_args[2], pulse_args[3]));
+        pulse = std::make_unique<PeriShpb::Pulse>(
+            PeriShpb::Pulse::trapezoid(pulse_args[0], pulse_args[1], pulse_args[2], pulse_args[3]));
       else
         pulse = std::make_unique<PeriShpb::Pulse>(PeriShpb::Pulse::from_file(pulse_file));
     } catch (std::invalid_argument &e) {
       error->all(FLERR, "Fix shpb/bar pulse: {}", e.what());
     }
     if (far_end_given)
-      error->all(FLERR, "Fix shpb/bar: the incident bar's far end is driven by the pulse; "
-                        "far_end applies to the transmitted bar");
+      error->all(FLERR,
+                 "Fix shpb/bar: the incident bar's far end is driven by the pulse; "
+                 "far_end applies to the transmitted bar");
     if (pulse_at > props.length)
       error->all(FLERR,
                  "Fix shpb/bar pulse_at {} m lies beyond the far end of the {} m bar (give the "
@@ -359,18 +386,24 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, "Fix shpb/bar surface: {}", e.what());
     }
     if (sector * MY_PI / 180.0 <= 0.5 * surface->flat_angle())
-      error->all(FLERR, "Fix shpb/bar: the sector ({} degrees) must reach beyond the flat's "
-                        "half angle ({} degrees)", sector, 0.5 * flat_deg);
+      error->all(FLERR,
+                 "Fix shpb/bar: the sector ({} degrees) must reach beyond the flat's "
+                 "half angle ({} degrees)",
+                 sector, 0.5 * flat_deg);
   } else if (flat_deg > 0.0) {
     error->all(FLERR, "Fix shpb/bar flat: the flats cut the surface, give 'surface cylinder ...'");
   }
   if (law_name != "penalty") {
     if (!surface)
-      error->all(FLERR, "Fix shpb/bar contact {} acts on the specimen's true surface: give "
-                        "'surface cylinder DIM C1 C2 RADIUS LO HI' (the disc's region)", law_name);
+      error->all(FLERR,
+                 "Fix shpb/bar contact {} acts on the specimen's true surface: give "
+                 "'surface cylinder DIM C1 C2 RADIUS LO HI' (the disc's region)",
+                 law_name);
     if (domain->dimension != 3)
-      error->all(FLERR, "Fix shpb/bar contact {} needs a 3d specimen; use contact penalty in "
-                        "2d", law_name);
+      error->all(FLERR,
+                 "Fix shpb/bar contact {} needs a 3d specimen; use contact penalty in "
+                 "2d",
+                 law_name);
   }
 
   scalar_flag = 1;
@@ -398,8 +431,9 @@ int FixShpbBar::setmask()
 void FixShpbBar::init()
 {
   if (utils::strmatch(update->integrate_style, "^respa"))
-    error->all(FLERR, "Fix shpb/bar does not work with run_style respa (it acts in post_force, "
-                      "which respa does not call): use run_style verlet");
+    error->all(FLERR,
+               "Fix shpb/bar does not work with run_style respa (it acts in post_force, "
+               "which respa does not call): use run_style verlet");
   int nincident = 0;
   for (auto *f : modify->get_fix_by_style("^shpb/bar$")) {
     auto *other = dynamic_cast<FixShpbBar *>(f);
@@ -408,15 +442,19 @@ void FixShpbBar::init()
     if (other == this) continue;
     // a test is one bar on each side of the specimen, along one axis
     if (other->axis != axis)
-      error->all(FLERR, "Fix shpb/bar {} lies along {}, fix shpb/bar {} along {}: both bars of a "
-                        "test lie along one axis", id, "xyz"[axis], other->id, "xyz"[other->axis]);
+      error->all(FLERR,
+                 "Fix shpb/bar {} lies along {}, fix shpb/bar {} along {}: both bars of a "
+                 "test lie along one axis",
+                 id, "xyz"[axis], other -> id, "xyz"[other->axis]);
     if (other->side == side)
-      error->all(FLERR, "Fix shpb/bar {} and {} are both on the {} side of the specimen: the "
-                        "incident and the transmitted bar face each other (side lo / hi)",
+      error->all(FLERR,
+                 "Fix shpb/bar {} and {} are both on the {} side of the specimen: the "
+                 "incident and the transmitted bar face each other (side lo / hi)",
                  id, other->id, side > 0 ? "lo" : "hi");
   }
   if (nincident > 1) error->all(FLERR, "Fix shpb/bar: only one incident bar may be defined");
-  if (!bar) build_bar();
+  if (!bar)
+    build_bar();
   else if (update->dt != bar->time_step())
     error->all(FLERR, "Fix shpb/bar: the timestep changed since the bar was built ({} s)",
                bar->time_step());
@@ -470,8 +508,7 @@ void FixShpbBar::build_bar()
     try {
       bar->unpack(state);
     } catch (std::invalid_argument &e) {
-      error->all(FLERR, "Fix shpb/bar restart: {} (same bar, dt and gauges are needed)",
-                 e.what());
+      error->all(FLERR, "Fix shpb/bar restart: {} (same bar, dt and gauges are needed)", e.what());
     }
     const double *extra = &restart_state[nbar];
     face0 = extra[0];
@@ -483,10 +520,13 @@ void FixShpbBar::build_bar()
     force_last = extra[6];
     force_peak = extra[7];
     face_given = center_given = geometry_done = 1;
-    if (extra[8] >= 1.0) restore_contact_points(restart_contact.data(), restart_contact.size());
+    if (extra[8] >= 1.0)
+      restore_contact_points(restart_contact.data(), restart_contact.size());
     else if (law_name != "penalty")
-      error->all(FLERR, "Fix shpb/bar {}: the restart file predates contact laws on the true "
-                        "surface; only contact penalty can continue from it", id);
+      error->all(FLERR,
+                 "Fix shpb/bar {}: the restart file predates contact laws on the true "
+                 "surface; only contact penalty can continue from it",
+                 id);
     restart_contact.clear();
     // the gauges live in the bar state: the input must ask for the same ones
     bool same = bar->gauge_count() == (int) gauge_distance.size();
@@ -607,7 +647,7 @@ void FixShpbBar::setup(int /*vflag*/)
     // on the true surface's pole for a law on the surface, else on the outermost atom
     if (!face_given)
       face0 = (surface && law_name != "penalty") ? surface->pole(axis, side)
-                                                  : ((side > 0) ? glo : ghi);
+                                                 : ((side > 0) ? glo : ghi);
     if (!center_given) {
       center[0] = all[0] / all[2];
       center[1] = all[1] / all[2];
@@ -632,17 +672,15 @@ void FixShpbBar::setup(int /*vflag*/)
                  id, face, "xyz"[axis], 0.5 * props.diameter, center[0], center[1]);
   }
 
-  // spacing of the specimen and its density, for the law and the surface points
-  double local[3] = {0.0, 0.0, 0.0}, global[3];
+  // the particle spacing, from the mean particle volume, for the law and the surface points
+  double local[2] = {0.0, 0.0}, global[2];
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & groupbit) {
-      local[0] += atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
-      local[1] += atom->peri_flag ? atom->vfrac[i] : 0.0;
-      local[2] += 1.0;
+      local[0] += atom->peri_flag ? atom->vfrac[i] : 0.0;
+      local[1] += 1.0;
     }
-  MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, world);
-  // vfrac is the particle volume
-  const double spacing = global[1] > 0.0 ? std::cbrt(global[1] / global[2]) : 0.0;
+  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, world);
+  const double spacing = global[0] > 0.0 ? std::cbrt(global[0] / global[1]) : 0.0;
 
   if (!law) {
     try {
@@ -660,8 +698,9 @@ void FixShpbBar::setup(int /*vflag*/)
       for (size_t k = 0; same && k < coeff.size(); k++)
         same = fabs(coeff[k] - restart_coeff[k]) <= 1e-12 * fabs(coeff[k]);
       if (!same)
-        error->all(FLERR, "Fix shpb/bar {}: the restart file holds contact {} with other "
-                          "coefficients than the input's contact {}; give the same contact",
+        error->all(FLERR,
+                   "Fix shpb/bar {}: the restart file holds contact {} with other "
+                   "coefficients than the input's contact {}; give the same contact",
                    id, restart_law, law_name);
     }
     if (comm->me == 0) utils::logmesg(lmp, "fix shpb/bar {}: contact {}\n", id, law->summary());
@@ -675,10 +714,11 @@ void FixShpbBar::setup(int /*vflag*/)
     const double deepest = *std::max_element(point_gap.begin(), point_gap.end());
     const double tolerance = 1e-3 * MAX(spacing, 1e-12 * MAX(1.0, fabs(face0)));
     if (deepest > tolerance)
-      error->all(FLERR, "Fix shpb/bar {}: the face at {} along {} lies inside the specimen (its "
-                        "contact points reach {} past it); put the face at or beyond the {}",
+      error->all(FLERR,
+                 "Fix shpb/bar {}: the face at {} along {} lies inside the specimen (its "
+                 "contact points reach {} past it); put the face at or beyond the {}",
                  id, face0, "xyz"[axis], deepest,
-                 law->support() == PeriShpb::ContactSupport::TrueSurface
+                 law -> support() == PeriShpb::ContactSupport::TrueSurface
                      ? "pole of the surface"
                      : "outermost specimen particle");
   }
@@ -781,11 +821,11 @@ void FixShpbBar::build_contact_points(double spacing)
     MPI_Allreduce(&hi, &ghi, 1, MPI_DOUBLE, MPI_MAX, world);
     const double window = 0.5 * (ghi - glo);
     for (int i = 0; i < nlocal; i++)
-      if ((mask[i] & groupbit) && in_cross_section(x[i]) &&
-          side * (x[i][axis] - face0) <= window) {
+      if ((mask[i] & groupbit) && in_cross_section(x[i]) && side * (x[i][axis] - face0) <= window) {
         const double vol = atom->peri_flag ? atom->vfrac[i] : 1.0;
-        mine.insert(mine.end(), {(double) tag[i], (double) tag[i], 1.0, x[i][axis], vol,
-                                 x[i][t_axis] - center[t_axis == (axis + 1) % 3 ? 0 : 1]});
+        mine.insert(mine.end(),
+                    {(double) tag[i], (double) tag[i], 1.0, x[i][axis], vol,
+                     x[i][t_axis] - center[t_axis == (axis + 1) % 3 ? 0 : 1]});
       }
   } else {
     if (!(spacing > 0.0)) error->all(FLERR, "Fix shpb/bar {}: the specimen has no volume", id);
@@ -800,8 +840,8 @@ void FixShpbBar::build_contact_points(double spacing)
       }
     std::vector<int> near;
     for (int i = 0; i < nlocal; i++)
-      if ((mask[i] & groupbit) && x[i][0] >= blo[0] && x[i][0] <= bhi[0] &&
-          x[i][1] >= blo[1] && x[i][1] <= bhi[1] && x[i][2] >= blo[2] && x[i][2] <= bhi[2])
+      if ((mask[i] & groupbit) && x[i][0] >= blo[0] && x[i][0] <= bhi[0] && x[i][1] >= blo[1] &&
+          x[i][1] <= bhi[1] && x[i][2] >= blo[2] && x[i][2] <= bhi[2])
         near.push_back(i);
     for (size_t p = 0; p < samples.size(); p++)
       for (int i : near) {
@@ -809,8 +849,9 @@ void FixShpbBar::build_contact_points(double spacing)
                      dz = x[i][2] - samples[p].position[2];
         const double w = PeriShpb::spread_weight(sqrt(dx * dx + dy * dy + dz * dz), support);
         if (w > 0.0)
-          mine.insert(mine.end(), {(double) p, (double) tag[i], w, x[i][axis], atom->vfrac[i],
-                                   samples[p].transverse});
+          mine.insert(
+              mine.end(),
+              {(double) p, (double) tag[i], w, x[i][axis], atom->vfrac[i], samples[p].transverse});
       }
   }
 
@@ -869,13 +910,17 @@ void FixShpbBar::build_contact_points(double spacing)
   }
   if (!samples.empty()) dropped = (long) samples.size() - (long) point_ref.size();
   if (point_ref.empty())
-    error->all(FLERR, "Fix shpb/bar {}: no specimen atoms can take the contact (check the "
-                      "surface, the face and the bar's cross-section)", id);
+    error->all(FLERR,
+               "Fix shpb/bar {}: no specimen atoms can take the contact (check the "
+               "surface, the face and the bar's cross-section)",
+               id);
   if (comm->me == 0)
     utils::logmesg(lmp, "fix shpb/bar {}: {} contact points carried by {} atom entries{}\n", id,
                    point_ref.size(), owner_tag.size(),
                    dropped ? fmt::format(" ({} surface points with no atom within {} m "
-                                         "dropped)", dropped, spread_length > 0.0 ? spread_length : spread * spacing)
+                                         "dropped)",
+                                         dropped,
+                                         spread_length > 0.0 ? spread_length : spread * spacing)
                            : std::string());
   point_disp.assign(point_ref.size(), 0.0);
   point_gap.assign(point_ref.size(), 0.0);
@@ -1062,10 +1107,11 @@ int FixShpbBar::modify_param(int narg, char **arg)
   }
   if (narg < 1 || strcmp(arg[0], "write_output") != 0) return 0;
   if (output_file.empty())
-    error->all(FLERR, "Fix_modify {} write_output: fix shpb/bar has no output file (keyword "
-                      "output FILE)", id);
-  if (!bar)
-    error->all(FLERR, "Fix_modify {} write_output: no run yet, the bar has no record", id);
+    error->all(FLERR,
+               "Fix_modify {} write_output: fix shpb/bar has no output file (keyword "
+               "output FILE)",
+               id);
+  if (!bar) error->all(FLERR, "Fix_modify {} write_output: no run yet, the bar has no record", id);
   write_gauges();
   return 1;
 }
@@ -1080,21 +1126,20 @@ void FixShpbBar::write_contact(const std::string &file) const
   if (comm->me != 0) return;
   FILE *fp = fopen(file.c_str(), "w");
   if (!fp)
-    error->one(FLERR, "Fix shpb/bar cannot write contact file {}: {}", file,
-               utils::getsyserror());
+    error->one(FLERR, "Fix shpb/bar cannot write contact file {}: {}", file, utils::getsyserror());
   const double shift = force_last > 0.0 ? 0.5 * update->dt / bar->impedance() * force_last : 0.0;
-  fmt::print(fp, "# fix shpb/bar {}: contact {}\n# largest contact force {:.12g} N; force now "
-                 "{:.12g} N\n# transverse: across the bar in the disc plane, from the bar axis "
-                 "(m); measure: projected area (m^2; volume for particle centres)\n"
-                 "transverse_m,reference_m,measure,penetration_at_peak_m,traction_at_peak,"
-                 "penetration_now_m,traction_now\n",
+  fmt::print(fp,
+             "# fix shpb/bar {}: contact {}\n# largest contact force {:.12g} N; force now "
+             "{:.12g} N\n# transverse: across the bar in the disc plane, from the bar axis "
+             "(m); measure: projected area (m^2; volume for particle centres)\n"
+             "transverse_m,reference_m,measure,penetration_at_peak_m,traction_at_peak,"
+             "penetration_now_m,traction_now\n",
              id, law->summary(), force_peak, force_last);
   for (size_t p = 0; p < point_ref.size(); p++) {
     const double gp = p < peak_penetration.size() ? peak_penetration[p] : 0.0;
     const double gn = MAX(point_gap[p] - shift, 0.0);
-    fmt::print(fp, "{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}\n",
-               point_transverse[p], point_ref[p], point_measure[p], gp, law->traction(gp), gn,
-               law->traction(gn));
+    fmt::print(fp, "{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}\n", point_transverse[p],
+               point_ref[p], point_measure[p], gp, law->traction(gp), gn, law->traction(gn));
   }
   fclose(fp);
 }
@@ -1168,13 +1213,15 @@ void FixShpbBar::write_gauges()
   }
 
   FILE *fp = fopen(output_file.c_str(), "w");
-  if (!fp) error->one(FLERR, "Fix shpb/bar cannot write gauge file {}: {}", output_file,
-                      utils::getsyserror());
+  if (!fp)
+    error->one(FLERR, "Fix shpb/bar cannot write gauge file {}: {}", output_file,
+               utils::getsyserror());
   fmt::print(fp, "# fix shpb/bar {}: {} bar '{}' L={} m d={} m rho={} E={} nu={}\n", id,
              role == INCIDENT ? "incident" : "transmitted", props.name, props.length,
              props.diameter, props.density, props.youngs, props.poisson);
-  fmt::print(fp, "# time is the bar clock = LAMMPS time + {:.17g} s; dispersion {}; bar grid "
-                 "length {:.17g} m, time step {:.17g} s\n",
+  fmt::print(fp,
+             "# time is the bar clock = LAMMPS time + {:.17g} s; dispersion {}; bar grid "
+             "length {:.17g} m, time step {:.17g} s\n",
              offset, dispersion ? "yes" : "no", bar->effective_length(), bar->time_step());
   fmt::print(fp, "# pulse start on the bar clock: {:.17g} s",
              dispersion ? DISPERSION_LEAD * props.length / props.wave_speed() : 0.0);
@@ -1184,8 +1231,9 @@ void FixShpbBar::write_gauges()
   fmt::print(fp, "\n");
   fmt::print(fp, "# gauge distances from the specimen end (m):");
   for (double d : gauge_distance) fmt::print(fp, " {}", d);
-  fmt::print(fp, "\n# strains tension-positive; toward/away = waves travelling toward or away "
-                 "from the specimen\ntime_s");
+  fmt::print(fp,
+             "\n# strains tension-positive; toward/away = waves travelling toward or away "
+             "from the specimen\ntime_s");
   for (int g = 0; g < ng; g++)
     fmt::print(fp, ",gauge{}_strain,gauge{}_toward_specimen,gauge{}_away_from_specimen", g + 1,
                g + 1, g + 1);
@@ -1214,8 +1262,9 @@ void FixShpbBar::write_restart(FILE *fp)
   record.insert(record.end(), state.begin(), state.end());
   // the last entry is the version of the contact section that follows (1: named law and
   // its contact points)
-  const double extra[NSTATE] = {face0,   center[0],  center[1],  (double) ff_steps,
-                                (double) ff_done, offset, force_last, force_peak, 1.0};
+  const double extra[NSTATE] = {
+      face0,      center[0],  center[1], (double) ff_steps, (double) ff_done, offset,
+      force_last, force_peak, 1.0};
   record.insert(record.end(), extra, extra + NSTATE);
   const std::vector<double> contact = pack_contact();
   record.push_back((double) contact.size());
@@ -1267,8 +1316,11 @@ void FixShpbBar::restore_contact_points(const double *r, size_t n)
 {
   size_t k = 0;
   auto next = [&]() {
-    if (k >= n) error->all(FLERR, "Fix shpb/bar {}: the restart file's contact record is "
-                                  "truncated", id);
+    if (k >= n)
+      error->all(FLERR,
+                 "Fix shpb/bar {}: the restart file's contact record is "
+                 "truncated",
+                 id);
     return r[k++];
   };
   const size_t nname = (size_t) next();
@@ -1278,8 +1330,10 @@ void FixShpbBar::restore_contact_points(const double *r, size_t n)
   restart_coeff.resize(ncoeff);
   for (auto &c : restart_coeff) c = next();
   if (restart_law != law_name)
-    error->all(FLERR, "Fix shpb/bar {}: the restart file holds contact {}, the input asks for "
-                      "contact {}; give the same contact", id, restart_law, law_name);
+    error->all(FLERR,
+               "Fix shpb/bar {}: the restart file holds contact {}, the input asks for "
+               "contact {}; give the same contact",
+               id, restart_law, law_name);
   const size_t np = (size_t) next();
   point_ref.resize(np);
   point_measure.resize(np);

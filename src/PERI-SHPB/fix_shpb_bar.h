@@ -68,11 +68,11 @@ class FixShpbBar : public Fix {
   int dispersion;
   double dispersion_diameter;    // diameter of the dispersion relation; 0 = the bar's
   double poisson_dispersion;
-  double pulse_at;       // distance from the specimen end at which the pulse is the incident
-                         // wave (< 0: not given, the far end of the bar grid)
-  double face0;          // reference face position along the axis
+  double pulse_at;    // distance from the specimen end at which the pulse is the incident
+                      // wave (< 0: not given, the far end of the bar grid)
+  double face0;       // reference face position along the axis
   int face_given;
-  double center[2];      // bar axis position in the two transverse coordinates
+  double center[2];    // bar axis position in the two transverse coordinates
   int center_given;
   // the contact law: its name and arguments as given, the law resolved at the first set-up
   std::string law_name;
@@ -80,7 +80,7 @@ class FixShpbBar : public Fix {
   std::unique_ptr<PeriShpb::ContactLaw> law;
   std::unique_ptr<PeriShpb::DiscSurface> surface;    // the true surface, if given
   double specimen_youngs, specimen_poisson;
-  double ramp;              // on/off ramp of the law (m; 0: the law's default)
+  double ramp;    // on/off ramp of the law (m; 0: the law's default)
   double points_per_spacing, spread, spread_length, sector;    // spread_length > 0 wins
   // Contact points, the same list on every rank: reference coordinate along the axis, the
   // measure a traction acts on (projected area, or volume for particle centres), the
@@ -93,17 +93,17 @@ class FixShpbBar : public Fix {
   std::vector<double> point_disp, point_gap;    // work arrays of a step
   std::vector<double> peak_penetration;         // rank 0: the points at the largest force
   double force_peak;
-  double width_moment, width_extent;            // loaded half-widths at the last step
-  double lead;           // fast-forward stops this far ahead of the specimen end
+  double width_moment, width_extent;    // loaded half-widths at the last step
+  double lead;                          // fast-forward stops this far ahead of the specimen end
   std::string output_file;
   int output_each_run;    // write output_file after every run (else on fix_modify write_output)
 
-  int geometry_done;     // face and axis position fixed (at the first set-up)
-  long ff_steps;         // bar steps taken before the first specimen step
+  int geometry_done;    // face and axis position fixed (at the first set-up)
+  long ff_steps;        // bar steps taken before the first specimen step
   int ff_done;
   double offset;
-  double force_last;     // compressive force on the bar end at the last step (N)
-  double contact_energy; // penalty energy, as energy density (LAMMPS PERI convention)
+  double force_last;        // compressive force on the bar end at the last step (N)
+  double contact_energy;    // penalty energy, as energy density (LAMMPS PERI convention)
   double ncontact;
   std::vector<double> restart_state;
   std::vector<double> restart_contact;    // the contact section of a restart record

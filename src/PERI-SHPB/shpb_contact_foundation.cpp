@@ -15,8 +15,7 @@ namespace PeriShpb {
 std::unique_ptr<ContactLaw> make_foundation_contact(const std::vector<double> &args,
                                                     const ContactSetting &)
 {
-  if (!(args[0] > 0.0))
-    throw std::invalid_argument("contact foundation K: K must be > 0 (Pa/m)");
+  if (!(args[0] > 0.0)) throw std::invalid_argument("contact foundation K: K must be > 0 (Pa/m)");
   return std::make_unique<LinearContactLaw>("foundation", ContactSupport::TrueSurface, args[0],
                                             "pressure K g on the true surface, K (Pa/m) = ");
 }

@@ -68,8 +68,7 @@ namespace {
 
 }    // namespace
 
-std::unique_ptr<ContactLaw> make_hertz_contact(const std::vector<double> &,
-                                               const ContactSetting &s)
+std::unique_ptr<ContactLaw> make_hertz_contact(const std::vector<double> &, const ContactSetting &s)
 {
   if (!(s.specimen_youngs > 0.0))
     throw std::invalid_argument("contact hertz needs the specimen's elastic constants "

@@ -11,7 +11,7 @@
 
 namespace PeriShpb {
 
-#define CONTACT_LAW(name, factory, nargs, usage)                              \
+#define CONTACT_LAW(name, factory, nargs, usage)                       \
   std::unique_ptr<ContactLaw> factory(const std::vector<double> &args, \
                                       const ContactSetting &setting);
 #include "shpb_contact_laws.def"
@@ -122,8 +122,10 @@ double solve_contact_force(const ContactLaw &law, const std::vector<double> &mea
   for (int iter = 0; iter < 200; iter++) {
     const double h = evaluate(force, slope);
     if (std::fabs(h) <= tol) return force;
-    if (h > 0.0) hi = force;
-    else lo = force;
+    if (h > 0.0)
+      hi = force;
+    else
+      lo = force;
     double next = force - h / slope;
     // a Newton step that leaves the bracket (or stalls) is replaced by bisection
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);

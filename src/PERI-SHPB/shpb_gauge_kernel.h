@@ -78,8 +78,19 @@ inline int gauge_slabs(const GaugeGeometry &g, const double *x0)
 // Besides the means, each slab's sums of xi^2 and u xi give the least-squares line u(xi)
 // through its particles, so that the displacement can be read at the gauge end itself.
 struct GaugeSums {
-  enum { U_MINUS, U_PLUS, X0_MINUS, X0_PLUS, N_MINUS, N_PLUS, XX_MINUS, XX_PLUS, UX_MINUS, UX_PLUS,
-         SIZE };
+  enum {
+    U_MINUS,
+    U_PLUS,
+    X0_MINUS,
+    X0_PLUS,
+    N_MINUS,
+    N_PLUS,
+    XX_MINUS,
+    XX_PLUS,
+    UX_MINUS,
+    UX_PLUS,
+    SIZE
+  };
   double v[SIZE] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 
   // Add a particle of reference coordinate xi_d = x0_d - c_d (relative to the gauge centre,
@@ -132,7 +143,7 @@ struct GaugeSums {
   {
     double u;
     return displacement_at(0, -0.5 * length, u) && displacement_at(1, 0.5 * length, u) ? length
-                                                                                      : span();
+                                                                                       : span();
   }
 };
 

@@ -12,7 +12,8 @@ namespace PeriShpb {
 
 DiscSurface::DiscSurface(int dim, double c1, double c2, double radius, double lo, double hi,
                          double flat_angle) :
-    dim_(dim), c1_(c1), c2_(c2), radius_(radius), lo_(lo), hi_(hi), flat_angle_(flat_angle)
+    dim_(dim),
+    c1_(c1), c2_(c2), radius_(radius), lo_(lo), hi_(hi), flat_angle_(flat_angle)
 {
   if (dim < 0 || dim > 2) throw std::invalid_argument("disc surface: axis must be x, y or z");
   if (!(radius > 0.0) || !std::isfinite(radius))

@@ -79,9 +79,8 @@ TEST(ContactLaw, TractionStiffnessEnergyConsistent)
 {
   const ContactSetting s = paper_setting();
   for (const std::string name : {"penalty", "foundation", "hertz"}) {
-    auto law = create_contact_law(name, name == "hertz" ? std::vector<double>{}
-                                                        : std::vector<double>{3e14},
-                                  s);
+    auto law = create_contact_law(
+        name, name == "hertz" ? std::vector<double>{} : std::vector<double>{3e14}, s);
     EXPECT_EQ(law->traction(-1e-6), 0.0) << name;
     EXPECT_EQ(law->energy(0.0), 0.0) << name;
     for (double g : {1e-8, 2e-7, 3.9e-7, 4.1e-7, 1e-6, 3e-5}) {
@@ -102,7 +101,8 @@ TEST(ContactLaw, HertzRampIsContinuousAndFinite)
   EXPECT_DOUBLE_EQ(law->coefficients()[2], ramp);
   const double c = modulus / std::sqrt(2.0 * s.surface_radius);
   EXPECT_NEAR(law->traction(ramp * (1 - 1e-12)), c * std::sqrt(ramp), 1e-9 * c * std::sqrt(ramp));
-  EXPECT_NEAR(law->stiffness(ramp * (1 - 1e-12)), 0.5 * c / std::sqrt(ramp), 1e-6 * c / std::sqrt(ramp));
+  EXPECT_NEAR(law->stiffness(ramp * (1 - 1e-12)), 0.5 * c / std::sqrt(ramp),
+              1e-6 * c / std::sqrt(ramp));
   EXPECT_NEAR(law->stiffness(1e-300), 1.5 * c / std::sqrt(ramp), 1e-9 * c / std::sqrt(ramp));
   EXPECT_NEAR(law->traction(4e-5), c * std::sqrt(4e-5), 1e-12 * c);
 }
@@ -175,7 +175,8 @@ TEST(ContactSolve, HertzResidualAtRoundOffWhateverTheGuess)
   for (double guess : {0.0, 1.0, 1e4, 1e9}) {
     const double force = solve_contact_force(*law, measure, gap, compliance, guess);
     double sum = 0.0;
-    for (size_t i = 0; i < gap.size(); i++) sum += measure[i] * law->traction(gap[i] - compliance * force);
+    for (size_t i = 0; i < gap.size(); i++)
+      sum += measure[i] * law->traction(gap[i] - compliance * force);
     EXPECT_NEAR(force, sum, 1e-12 * force) << "guess " << guess;
     if (reference < 0.0) reference = force;
     EXPECT_NEAR(force, reference, 1e-12 * reference);
@@ -220,8 +221,8 @@ TEST(DiscSurface, FlatsAndAxisConventions)
   EXPECT_NEAR(flat_area, 2.0 * 0.01 * std::sin(0.5 * alpha2) * 1.0, 1e-15);
   EXPECT_NEAR(area, 2.0 * 0.01 * std::sin(0.6) * 1.0, 1e-12 * area);
   EXPECT_DOUBLE_EQ(disc.pole(2, 1), 2.0 - 0.01 * std::cos(0.5 * alpha2));
-  EXPECT_THROW(disc.facing(1, 1, 0.5, 1e-4), std::invalid_argument);     // along the axis
-  EXPECT_THROW(disc.facing(2, 1, 0.1, 1e-4), std::invalid_argument);     // sector inside the flat
+  EXPECT_THROW(disc.facing(1, 1, 0.5, 1e-4), std::invalid_argument);    // along the axis
+  EXPECT_THROW(disc.facing(2, 1, 0.1, 1e-4), std::invalid_argument);    // sector inside the flat
   EXPECT_THROW(disc.facing(2, 0, 0.5, 1e-4), std::invalid_argument);
   EXPECT_THROW(DiscSurface(3, 0, 0, 1, 0, 1), std::invalid_argument);
   EXPECT_THROW(DiscSurface(2, 0, 0, -1, 0, 1), std::invalid_argument);

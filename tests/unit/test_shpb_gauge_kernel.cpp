@@ -259,7 +259,8 @@ TEST(GaugeStrain, EndPointReadingFollowsTheGaugeNotTheLattice)
         std::max(worst_centroid, std::fabs(s.displacement_difference() / s.span() / truth - 1.0));
   }
   EXPECT_LT(worst_end, 0.01);
-  EXPECT_LT(1.5 * worst_end, worst_centroid) << worst_end << " " << worst_centroid;    // 0.71% vs 1.38%
+  EXPECT_LT(1.5 * worst_end, worst_centroid)
+      << worst_end << " " << worst_centroid;    // 0.71% vs 1.38%
 }
 
 // a slab with a single lattice plane has no line: the reading falls back to the centroids
