@@ -1,7 +1,9 @@
 # PERI-SHPB: two commands for a new user.
 #   make run    set up everything that is missing, then run the main job
 #   make test   set up, then run every test (ctest: C++ unit tests and LAMMPS decks; pytest)
-PYTHON := /usr/bin/python3
+# the Debian interpreter: it has the python3-numpy/scipy/matplotlib/pytest that
+# tools/setup.sh installs, while the first python3 on PATH may have none of them
+PYTHON := $(or $(PERI_SHPB_PYTHON),/usr/bin/python3)
 BUILD  := build
 JOBS   ?= $(shell nproc)
 

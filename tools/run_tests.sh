@@ -10,9 +10,12 @@ echo "== ctest (C++ unit tests and LAMMPS decks)"
 ctest --test-dir build --output-on-failure -j "${JOBS:-2}" 2>&1 | tee build/ctest.log
 ctest_rc=${PIPESTATUS[0]}
 
+# the Debian interpreter, which has the python3-* packages tools/setup.sh installs (the first
+# python3 on PATH may have no numpy); PERI_SHPB_PYTHON overrides it
+python="${PERI_SHPB_PYTHON:-/usr/bin/python3}"
 echo "== pytest (python/peri_shpb)"
 if ls tests/python/test_*.py >/dev/null 2>&1; then
-  /usr/bin/python3 -m pytest -q tests/python 2>&1 | tee build/pytest.log
+  "$python" -m pytest -q tests/python 2>&1 | tee build/pytest.log
   pytest_rc=${PIPESTATUS[0]}
 else
   echo "no python tests" | tee build/pytest.log

@@ -319,8 +319,6 @@ def _rate_list(text: str) -> list:
 
 
 def add_study_command(subparsers):
-    from .study import DEFAULT_DATA
-
     parser = subparsers.add_parser(
         "study", help="the ZrB2-SiC study: baseline, G_c inversion, fit, figures, report",
         description="Run the paper's study on a tests.csv (strain rate, measured peak): the "
@@ -333,7 +331,7 @@ def add_study_command(subparsers):
     add_discretisation_options(parser)
     parser.add_argument("--rates", type=_rate_list, metavar="LIST",
                         help="only the tests at these strain rates, e.g. 13.48,24.47,53.61")
-    parser.add_argument("--data", type=Path, default=DEFAULT_DATA, metavar="CSV",
+    parser.add_argument("--data", type=Path, metavar="CSV",
                         help="tests.csv in the measured-data format (default: the paper's "
                              "Table 2, examples/brazil/data/tests.csv)")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks per LAMMPS run (default 1)")
@@ -503,8 +501,15 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
     print(f"{PROG}: warning: {message}", file=sys.stderr)
 
 
+EXIT_INTERRUPTED = 130          # 128 + SIGINT, as a shell reports Ctrl-C
+
+
 def main(argv=None) -> int:
+    from .lammps import (Interrupted, install_signal_handlers, restore_signal_handlers,
+                         stop_all_runs)
+
     args = build_parser().parse_args(argv)
+    previous = install_signal_handlers()
     with warnings.catch_warnings():  # restores showwarning for in-process callers
         warnings.showwarning = _one_line_warning
         try:
@@ -513,6 +518,16 @@ def main(argv=None) -> int:
             # One line, whatever the message: scripts grep stderr.
             print(f"{PROG}: error: {' '.join(str(err).splitlines())}", file=sys.stderr)
             return EXIT_INPUT_ERROR
+        except KeyboardInterrupt as err:
+            # Ctrl-C (or SIGTERM, SIGHUP): every LAMMPS run is ended, then one line
+            stopped = getattr(err, "stopped", 0) + stop_all_runs()
+            signum = err.signum if isinstance(err, Interrupted) else 2
+            name = "interrupted" if signum == 2 else f"stopped by {err}"
+            print(f"{PROG}: {name}" + (f"; ended {stopped} LAMMPS run(s)" if stopped else ""),
+                  file=sys.stderr)
+            return 128 + signum
+        finally:
+            restore_signal_handlers(previous)
 
 
 if __name__ == "__main__":

@@ -20,11 +20,28 @@ import numpy as np
 
 from .data import ShpbTest, TestSetup, load_test, write_test
 from .errors import PeriShpbError
-from .lammps import ROOT, run_deck
+from .lammps import run_deck
 from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
+from .resources import examples_dir
 
-DECK = ROOT / "examples" / "shpb" / "in.shpb"
-INCLUDE = ROOT / "examples" / "brazil" / "brazil.include"
+
+def deck_path() -> Path:
+    """examples/shpb/in.shpb, the deck of simulate (found by resources.data_root)."""
+    return examples_dir() / "shpb" / "in.shpb"
+
+
+def include_path() -> Path:
+    """examples/brazil/brazil.include, the deck the per-rate decks and in.shpb include."""
+    return examples_dir() / "brazil" / "brazil.include"
+
+
+def __getattr__(name):
+    # DECK and INCLUDE were module constants: found when asked for, not at import
+    if name == "DECK":
+        return deck_path()
+    if name == "INCLUDE":
+        return include_path()
+    raise AttributeError(name)
 
 # particle spacing (m) of the disc, shared with `study`; the horizon is 3 dx unless given
 # (--horizon). Particles:
@@ -194,14 +211,14 @@ def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: in
              effects: dict | None = None, horizon: float | None = None,
              contact: str = "penalty") -> RunResult:
     variables = dict(rate=rate, amp=amplitude, dur=duration, tmax=tmax,
-                     material=material, include=INCLUDE,
+                     material=material, include=include_path(),
                      **discretisation_variables(dx, horizon, contact),
                      **effect_variables(effects or {}, dx))
-    log, wall = run_deck(DECK, workdir, variables, nranks=nranks,
+    log, wall = run_deck(deck_path(), workdir, variables, nranks=nranks,
                          label=f"amplitude {amplitude / 1e6:7.2f} MPa:", total_time=tmax,
                          quiet=quiet)
-    shutil.copy(DECK, workdir / "in.shpb")
-    shutil.copy(INCLUDE, workdir / "brazil.include")
+    shutil.copy(deck_path(), workdir / "in.shpb")
+    shutil.copy(include_path(), workdir / "brazil.include")
     reduction = reduce_run(workdir, rate)
     particles, bonds = log_counts(log)
     return RunResult(amplitude, workdir, summary_dict(reduction), particles, bonds, wall)
@@ -367,10 +384,10 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
     # dispersed over the gauge distance only (fix shpb/bar pulse_at)
     tmax = time[-1] if tmax is None else min(tmax, time[-1])
     variables = dict(**discretisation, rate=rate, pulse_file=pulse_file, pulse_table=1, tmax=tmax,
-                     tmin=min(tmin, tmax), tpost=tpost, material=material, include=INCLUDE,
+                     tmin=min(tmin, tmax), tpost=tpost, material=material, include=include_path(),
                      pulse_at=measured_test.setup.incident_gauge_distance_m,
                      **effect_variables(effects or {}, dx))
-    log, wall = run_deck(DECK, workdir, variables, nranks=nranks, label="measured pulse:",
+    log, wall = run_deck(deck_path(), workdir, variables, nranks=nranks, label="measured pulse:",
                          total_time=tmax, quiet=quiet)
     simulated = reduce_run(workdir, rate, into=out)
     from .features import features

@@ -37,14 +37,32 @@ import numpy as np
 
 from .data import load_summary
 from .errors import PeriShpbError
-from .lammps import ROOT, run_deck
+from .lammps import run_deck
 from .reduce import summary_dict
+from .resources import examples_dir
 from .simulate import (BASELINE_GC, discretisation_tag, discretisation_variables, log_counts,
                        reduce_run, spacing)
 
-DECK_DIR = ROOT / "examples" / "brazil"
-INCLUDE = DECK_DIR / "brazil.include"
-DEFAULT_DATA = DECK_DIR / "data" / "tests.csv"
+
+def deck_dir() -> Path:
+    """examples/brazil: the per-rate decks and their include (resources.data_root)."""
+    return examples_dir() / "brazil"
+
+
+def default_data() -> Path:
+    """The paper's Table 2, examples/brazil/data/tests.csv."""
+    return deck_dir() / "data" / "tests.csv"
+
+
+def __getattr__(name):
+    # DECK_DIR, INCLUDE and DEFAULT_DATA were module constants: found when asked for
+    if name == "DECK_DIR":
+        return deck_dir()
+    if name == "INCLUDE":
+        return deck_dir() / "brazil.include"
+    if name == "DEFAULT_DATA":
+        return default_data()
+    raise AttributeError(name)
 
 
 EQ_4_1 = (27.13, 43.80)              # the paper's fitted law G_dc = a rate + b
@@ -93,10 +111,11 @@ def load_study_tests(csv_path: Path, rates: list[float] | None = None) -> list[S
 
 def deck_for(rate: float) -> tuple[Path, dict]:
     """The per-rate deck of examples/brazil, or the shared include for any other rate."""
-    deck = DECK_DIR / f"in.brazil_{rate:g}"
+    include = deck_dir() / "brazil.include"
+    deck = deck_dir() / f"in.brazil_{rate:g}"
     if deck.exists():
-        return deck, {"include": INCLUDE}
-    return INCLUDE, {"rate": rate}
+        return deck, {"include": include}
+    return include, {"rate": rate}
 
 
 def time_to_peak_estimate(test: StudyTest) -> float:
@@ -398,7 +417,7 @@ def line_through_data(tests: list[StudyTest]) -> dict:
 class StudyOptions:
     out: Path
     resolution: str = "default"
-    data: Path = DEFAULT_DATA
+    data: Path | None = None         # None: default_data(), the paper's Table 2
     rates: list[float] | None = None
     ranks: int = 1
     jobs: int | None = None
@@ -450,7 +469,7 @@ def diagnose_data(out: Path, tests: list, options: StudyOptions, jobs: int) -> d
 
 def run_study(options: StudyOptions) -> dict:
     dx = spacing(options.resolution)
-    tests = load_study_tests(Path(options.data), options.rates)
+    tests = load_study_tests(Path(options.data or default_data()), options.rates)
     if len(tests) < 2:
         raise PeriShpbError("the study needs at least two tests to fit G_dc = a rate + b")
     out = Path(options.out)
