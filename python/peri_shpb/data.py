@@ -504,12 +504,19 @@ def _require_directory(directory, what: str) -> Path:
 
 def load_test(directory) -> ShpbTest:
     """Load and validate one test directory (gauges.csv + test.json); gauges recorded in
-    volts come back in strain (the bridge settings stay in ``setup.bridges``)."""
+    volts come back in strain (the bridge settings stay in ``setup.bridges``). A LAMMPS run
+    directory of the decks (incident_bar.csv, transmitted_bar.csv, specimen_gauge.txt and
+    log.lammps, no gauges.csv) is a test directory too (rundir.load_run)."""
+    from .rundir import RUN_FILES, is_run_directory, load_run
+
     path = _require_directory(directory, "test")
+    if not (path / GAUGES_FILE).exists() and is_run_directory(path):
+        return load_run(path)
     for name in (GAUGES_FILE, TEST_FILE):
         if not (path / name).is_file():
             raise DataFormatError(f"{path / name}: missing file (a test directory needs "
-                                  f"{GAUGES_FILE} and {TEST_FILE})")
+                                  f"{GAUGES_FILE} and {TEST_FILE}, or a LAMMPS run's "
+                                  f"{', '.join(RUN_FILES)})")
     setup, given = _read_setup(path / TEST_FILE)
     table, units = _read_gauges(path / GAUGES_FILE)
     bridges = _bridge_settings(path / TEST_FILE, setup, given, units)

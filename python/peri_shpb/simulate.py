@@ -2,8 +2,9 @@
 pulse amplitude chosen so that the specimen gauge sees a target strain rate.
 
 A run is examples/shpb/in.shpb at one resolution; its bar and specimen gauge records are
-assembled into the measured-data format (gauges.csv + test.json, see doc/data_format.rst)
-and reduced exactly as a lab test would be. The amplitude is found by a secant iteration on
+read as a test (rundir.load_run, as `reduce` reads a run directory) and reduced exactly as a
+lab test would be; the final directory also holds the test in the measured-data format
+(gauges.csv + test.json, see doc/data_format.rst). The amplitude is found by a secant iteration on
 log(rate) against log(amplitude), reusing every run.
 """
 
@@ -19,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .data import ShpbTest, TestSetup, load_test, write_test
+from .rundir import load_run, read_bar_record
 from .errors import PeriShpbError
 from .lammps import run_deck
 from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
@@ -102,13 +104,17 @@ def log_counts(log: str) -> tuple[int, int]:
             int(re.search(r"fix peri/dg: (\d+) bonds", log).group(1)))
 
 
-def reduce_run(workdir: Path, rate: float | None, into: Path | None = None):
-    """A finished run as a lab test: its gauge records assembled into the measured-data
-    format in `into` (default the run's directory), read back and reduced like a lab test,
-    the reduction written beside it. Returns the Reduction."""
+def reduce_run(workdir: Path, rate: float | None, into: Path | None = None,
+               export: bool = False):
+    """A finished run reduced like a lab test, read straight from the run's files
+    (rundir.load_run, what `reduce RUNDIR` reads); the reduction (reduced.csv, summary.json)
+    is written into `into` (default the run's directory), and with `export` the test in the
+    measured-data format (gauges.csv + test.json) too. Returns the Reduction."""
     into = Path(into or workdir)
-    write_test(into, assemble_test(Path(workdir), rate))
-    reduction = reduce_test(load_test(into), ReductionOptions())
+    test = load_run(Path(workdir), rate)
+    reduction = reduce_test(test, ReductionOptions())
+    if export:
+        write_test(into, test)
     write_reduction(reduction, into)
     return reduction
 
@@ -184,26 +190,13 @@ class RunResult:
 
 def read_bar_gauges(path: Path) -> tuple[np.ndarray, np.ndarray]:
     """Bar clock and strain of the first gauge of a fix shpb/bar output file."""
-    lines = path.read_text().splitlines()
-    body = [l for l in lines if not l.startswith("#")]
-    data = np.loadtxt(body[1:], delimiter=",", ndmin=2)
-    return data[:, 0], data[:, 1]
+    _, time_s, strain = read_bar_record(Path(path))
+    return time_s, strain
 
 
 def assemble_test(workdir: Path, rate: float | None, stride: int = 5) -> ShpbTest:
-    """gauges.csv + test.json from the runs' outputs, on the bar clock."""
-    t_inc, e_inc = read_bar_gauges(workdir / "incident_bar.csv")
-    t_tra, e_tra = read_bar_gauges(workdir / "transmitted_bar.csv")
-    n = min(len(t_inc), len(t_tra))
-    t = t_inc[:n:stride]
-    spec = np.loadtxt(workdir / "specimen_gauge.txt", comments="#", ndmin=2)
-    # before the first specimen step the disc is at rest: its gauge reads 0
-    e_spec = np.interp(t, spec[:, 1], spec[:, 2], left=0.0, right=spec[-1, 2])
-    setup = TestSetup(incident_gauge_distance_m=GAUGE_DISTANCE_M,
-                      transmitted_gauge_distance_m=GAUGE_DISTANCE_M, strain_rate_per_s=rate,
-                      **SPECIMEN, **BAR)
-    return ShpbTest(setup=setup, time_s=t, incident_bar_strain=e_inc[:n:stride],
-                    transmitted_bar_strain=e_tra[:n:stride], specimen_strain=e_spec)
+    """The test of a run directory, on the bar clock (rundir.load_run)."""
+    return load_run(Path(workdir), rate, stride)
 
 
 def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: int,
@@ -280,6 +273,8 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
         target = out / item.name
         if item.is_file():
             shutil.copy(item, target)
+    # DIR is a test in the measured-data format too, as a lab would hand it over
+    write_test(out, load_run(best.directory, rate))
     info = dict(best.summary, resolution=resolution, particle_spacing_m=dx,
                 horizon_m=horizon or 3 * dx, contact=contact,
                 particles=best.particles, bonds=best.bonds, pulse_amplitude_Pa=best.amplitude_Pa,
@@ -389,7 +384,7 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
                      **effect_variables(effects or {}, dx))
     log, wall = run_deck(deck_path(), workdir, variables, nranks=nranks, label="measured pulse:",
                          total_time=tmax, quiet=quiet)
-    simulated = reduce_run(workdir, rate, into=out)
+    simulated = reduce_run(workdir, rate, into=out, export=True)
     from .features import features
 
     comparison = {"measured": summary_dict(measured), "simulated": summary_dict(simulated),
