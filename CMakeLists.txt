@@ -54,8 +54,11 @@ add_library(perishpbplugin MODULE
   src/PERI-SHPB/fix_peri_dg.cpp
   src/PERI-SHPB/fix_shpb_bar.cpp
   src/PERI-SHPB/compute_shpb_gauge.cpp
-  src/PERI-SHPB/compute_peri_fragments.cpp)
-target_include_directories(perishpbplugin PRIVATE ${LAMMPS_SOURCE_DIR} src/PERI-SHPB)
+  src/PERI-SHPB/compute_peri_fragments.cpp
+  src/PERI-SHPB/fix_peri_neigh_dg.cpp)
+# PERI/: fix_peri_neigh.h, the base of fix PERI_NEIGH/DG (LAMMPS's compute damage/atom)
+target_include_directories(perishpbplugin PRIVATE ${LAMMPS_SOURCE_DIR} ${LAMMPS_SOURCE_DIR}/PERI
+  src/PERI-SHPB)
 target_compile_definitions(perishpbplugin PRIVATE LAMMPS_SMALLBIG)
 target_link_libraries(perishpbplugin PRIVATE peri_shpb_kernels MPI::MPI_CXX)
 set_target_properties(perishpbplugin PROPERTIES PREFIX "" SUFFIX ".so"

@@ -8,14 +8,17 @@
 #include "compute_peri_fragments.h"
 #include "compute_shpb_gauge.h"
 #include "fix_peri_dg.h"
+#include "fix_peri_neigh_dg.h"
 #include "fix_shpb_bar.h"
 #include "pair_peri_pmb_rate.h"
 
 using namespace LAMMPS_NS;
 
+// PairPeriPMBRate plus the PERI_NEIGH fix that LAMMPS's compute damage/atom needs
+// (fix_peri_neigh_dg.h); unchanged for a deck without that compute
 static Pair *pair_peri_pmb_rate_creator(LAMMPS *lmp)
 {
-  return new PairPeriPMBRate(lmp);
+  return new PairPeriPMBRateDamageAtom(lmp);
 }
 
 static Compute *compute_shpb_gauge_creator(LAMMPS *lmp, int argc, char **argv)
@@ -38,6 +41,11 @@ static Fix *fix_peri_dg_creator(LAMMPS *lmp, int argc, char **argv)
   return new FixPeriDG(lmp, argc, argv);
 }
 
+static Fix *fix_peri_neigh_dg_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixPeriNeighDG(lmp, argc, argv);
+}
+
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto register_plugin = (lammpsplugin_regfunc) regfunc;
@@ -56,6 +64,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "peri/dg";
   plugin.info = "PERI-SHPB: peridynamic bond family and DG-style quadrature";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_peri_dg_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "PERI_NEIGH/DG";
+  plugin.info = "PERI-SHPB: fix peri/dg's bond family as a PERI_NEIGH fix, for compute damage/atom";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_peri_neigh_dg_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.name = "shpb/bar";
