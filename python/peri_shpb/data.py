@@ -15,6 +15,7 @@ import csv
 import dataclasses
 import json
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional, Tuple
@@ -63,6 +64,56 @@ BRIDGES = ("quarter", "half", "full")
 
 # Fewer samples than this cannot hold a pulse, a baseline and a fit window.
 MIN_GAUGE_ROWS = 8
+
+# What an SHPB test can plausibly hold, per test.json key: (lowest, highest, unit). A value
+# outside is refused with its key, its value and the unit expected, because a number in the
+# wrong unit (a diameter in mm, a modulus in GPa) otherwise reduces to a result off by
+# powers of ten. Gauge distances may be 0 (a gauge at the bar end); the others are > 0.
+_BAR_RANGES = {"youngs_modulus_Pa": (1e8, 1.5e12, "Pa"),
+               "density_kg_m3": (500.0, 25000.0, "kg/m^3"),
+               "diameter_m": (1e-3, 0.3, "m")}
+RANGES = {
+    "specimen_diameter_m": (1e-3, 0.2, "m"),
+    "specimen_thickness_m": (1e-4, 0.2, "m"),
+    "incident_gauge_distance_m": (0.0, 20.0, "m"),
+    "transmitted_gauge_distance_m": (0.0, 20.0, "m"),
+    "strain_rate_per_s": (1e-2, 1e5, "1/s"),
+    **{f"{bar}{prop}": limits for bar in ("bar_", "incident_bar_", "transmitted_bar_")
+       for prop, limits in _BAR_RANGES.items()},
+    # bridge settings; the gain is checked on its magnitude (it may invert the signal)
+    "gauge_factor": (0.1, 500.0, "(dimensionless; 2 for a metal-foil gauge)"),
+    "excitation_V": (1e-3, 100.0, "V"),
+    "gain": (1e-3, 1e6, "(dimensionless, V/V)"),
+}
+# tests.csv columns
+SUMMARY_RANGES = {"strain_rate_per_s": (1e-2, 1e5, "1/s"), "peak_stress_MPa": (1e-2, 1e5, "MPa")}
+# gauges.csv: strain is m/m. A bar stays elastic (steel yields near 0.5%); a specimen gauge
+# may read a large strain once a crack crosses it, but not 100%. The time step between
+# samples: 0.1 ns to 0.1 ms.
+STRAIN_LIMITS = {"incident_bar": 0.1, "transmitted_bar": 0.1, "specimen": 1.0}
+SAMPLE_INTERVAL_RANGE = (1e-10, 1e-4)
+# the same quantity in another unit, for the hint of a refusal: (factor to the unit, name)
+_OTHER_UNITS = {"m": ((1e-3, "mm"), (1e-2, "cm")), "Pa": ((1e9, "GPa"), (1e6, "MPa")),
+                "kg/m^3": ((1e3, "g/cm^3"),), "MPa": ((1e-6, "Pa"), (1e3, "GPa")),
+                "1/s": ()}
+
+
+def _range_hint(value: float, lo: float, hi: float, unit: str) -> str:
+    for factor, name in _OTHER_UNITS.get(unit, ()):
+        if lo <= value * factor <= hi:
+            return f" ({value:g} looks like {name}: that is {value * factor:g} {unit})"
+    return ""
+
+
+def check_range(where: str, name: str, value: float, limits: tuple,
+                magnitude: bool = False) -> float:
+    """`value` (its magnitude with `magnitude`) within `limits` = (lo, hi, unit), else a
+    DataFormatError naming it."""
+    lo, hi, unit = limits
+    if not lo <= (abs(value) if magnitude else value) <= hi:
+        raise DataFormatError(f"{where}: {name} is {value:g}, outside {lo:g} to {hi:g} {unit} "
+                              f"for an SHPB test{_range_hint(value, lo, hi, unit)}")
+    return value
 
 
 @dataclass(frozen=True)
@@ -241,7 +292,11 @@ def _number(json_path: Path, key: str, value, kind: str = "any", where: str = ""
     # bool is an int subclass in Python; "true" is never a length.
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise DataFormatError(f"{json_path}: key {name} must be a number, got {value!r}")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise DataFormatError(f"{json_path}: key {name} is an integer of {len(str(value))} "
+                              "digits, too large for any quantity of a test") from None
     if not math.isfinite(value):
         raise DataFormatError(f"{json_path}: key {name} must be finite, got {value!r}")
     if kind == "non-negative" and value < 0.0:
@@ -253,7 +308,48 @@ def _number(json_path: Path, key: str, value, kind: str = "any", where: str = ""
     if kind == "poisson" and not -1.0 < value < 0.5:
         raise DataFormatError(f"{json_path}: key {name} is a Poisson's ratio, between -1 and "
                               f"0.5 (exclusive), got {value!r}")
+    if key in RANGES:
+        check_range(str(json_path), f"key {name}", value, RANGES[key], magnitude=key == "gain")
     return value
+
+
+def _refuse_duplicates(pairs):
+    keys = [key for key, _ in pairs]
+    repeated = next((key for k, key in enumerate(keys) if key in keys[:k]), None)
+    if repeated is not None:
+        raise _DuplicateKey(repeated)
+    return dict(pairs)
+
+
+class _DuplicateKey(Exception):
+    pass
+
+
+def read_json(json_path: Path):
+    """A JSON file as the format defines it: UTF-8, strict JSON, no key twice in an object;
+    every problem (including a huge integer or deep nesting) a DataFormatError naming the
+    file."""
+    try:
+        text = Path(json_path).read_text(encoding="utf-8")
+    except OSError as err:
+        raise DataFormatError(f"{json_path}: cannot read ({err.strerror})") from None
+    except UnicodeDecodeError as err:
+        raise DataFormatError(f"{json_path}: not UTF-8 text (byte {err.object[err.start]:#04x} "
+                              f"at offset {err.start})") from None
+    try:
+        return json.loads(text, object_pairs_hook=_refuse_duplicates)
+    except json.JSONDecodeError as err:
+        raise DataFormatError(
+            f"{json_path}: invalid JSON at line {err.lineno} column {err.colno}: {err.msg}"
+        ) from None
+    except _DuplicateKey as err:
+        raise DataFormatError(f"{json_path}: key '{err.args[0]}' is given twice (one value "
+                              "per key)") from None
+    except RecursionError:
+        raise DataFormatError(f"{json_path}: nested too deeply to be a test.json") from None
+    except ValueError:              # an integer beyond Python's digit limit
+        raise DataFormatError(f"{json_path}: a number has more than 4300 digits, more than "
+                              "any quantity of a test needs") from None
 
 
 def _bridge_values(json_path: Path, raw: dict, where: str = "") -> dict:
@@ -276,16 +372,7 @@ def _bridge_values(json_path: Path, raw: dict, where: str = "") -> dict:
 
 def _read_setup(json_path: Path):
     """(TestSetup without bridges, the bridge keys given for each gauge)."""
-    try:
-        text = json_path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise DataFormatError(f"{json_path}: cannot read ({err.strerror})") from None
-    try:
-        raw = json.loads(text)
-    except json.JSONDecodeError as err:
-        raise DataFormatError(
-            f"{json_path}: invalid JSON at line {err.lineno} column {err.colno}: {err.msg}"
-        ) from None
+    raw = read_json(json_path)
     if not isinstance(raw, dict):
         raise DataFormatError(f"{json_path}: must hold a JSON object of key: value pairs")
 
@@ -391,6 +478,10 @@ def _read_csv_table(csv_path: Path, required: tuple, exact_header: bool) -> dict
 
     header_line, header = rows[0]
     header = [cell.strip() for cell in header]
+    twice = next((c for k, c in enumerate(header) if c in header[:k]), None)
+    if twice is not None:
+        raise DataFormatError(f"{csv_path}: line {header_line}: column '{twice}' is named twice "
+                              f"in the header '{','.join(header)}'")
     if exact_header and tuple(header) != required:
         raise DataFormatError(
             f"{csv_path}: line {header_line}: header must be exactly '{','.join(required)}', "
@@ -470,11 +561,37 @@ def _gauge_units(csv_path: Path) -> tuple:
     return tuple(units)
 
 
+def _read_numeric_fast(csv_path: Path, ncolumns: int):
+    """The data rows of a plain numeric CSV file with one header line, read by numpy's C
+    parser (a record of millions of samples takes seconds and only the memory of its
+    arrays), or None when it is not that plain (a blank or short line, a non-number, a
+    non-finite value, a BOM, quotes): the careful reader then finds and names the problem."""
+    try:
+        with open(csv_path, "rb") as handle:
+            head = handle.read(3)
+        if head == b"\xef\xbb\xbf":
+            return None
+        with warnings.catch_warnings():      # "no data" is the careful reader's to name
+            warnings.simplefilter("ignore")
+            data = np.loadtxt(csv_path, delimiter=",", skiprows=1, ndmin=2, comments=None,
+                              encoding="utf-8")
+    except (ValueError, UnicodeDecodeError):
+        return None
+    if data.shape[1] != ncolumns or data.shape[0] == 0 or not np.isfinite(data).all():
+        return None
+    return data
+
+
 def _read_gauges(csv_path: Path):
     """(table of the columns, each gauge's unit)."""
     units = _gauge_units(csv_path)
     columns = ("time_s",) + tuple(f"{g}_{u}" for g, u in zip(GAUGES, units))
-    table = _read_csv_table(csv_path, columns, exact_header=True)
+    data = _read_numeric_fast(csv_path, len(columns))
+    if data is not None:
+        table = {name: np.ascontiguousarray(data[:, k]) for k, name in enumerate(columns)}
+        del data
+    else:
+        table = _read_csv_table(csv_path, columns, exact_header=True)
     time = table["time_s"]
     if time.size < MIN_GAUGE_ROWS:
         raise DataFormatError(f"{csv_path}: only {time.size} data rows, at least "
@@ -482,12 +599,38 @@ def _read_gauges(csv_path: Path):
     not_increasing = np.diff(time) <= 0.0
     if not_increasing.any():
         first = int(np.argmax(not_increasing)) + 1
-        line_numbers = table["_line_numbers"]
+        # the fast reader skips no line: data row k is file line k + 2
+        line_numbers = table.get("_line_numbers", np.arange(time.size) + 2)
         raise DataFormatError(
             f"{csv_path}: line {line_numbers[first]}: column 'time_s' must increase strictly "
             f"({time[first]!r} follows {time[first - 1]!r} on line {line_numbers[first - 1]})"
         )
+    interval = float(np.median(np.diff(time)))
+    lo, hi = SAMPLE_INTERVAL_RANGE
+    if not lo <= interval <= hi:
+        hint = next((f" ({interval:g} looks like {name}: {interval * f:g} s)"
+                     for f, name in ((1e-6, "µs"), (1e-3, "ms"), (1e-9, "ns"))
+                     if lo <= interval * f <= hi), "")
+        raise DataFormatError(f"{csv_path}: column 'time_s' steps by {interval:g} between "
+                              f"samples, outside {lo:g} to {hi:g} s for an SHPB record: time "
+                              f"is in s{hint}")
     return table, units
+
+
+def _check_strains(csv_path: Path, strains: dict, units: tuple):
+    """Every gauge within STRAIN_LIMITS once in strain (m/m)."""
+    for gauge, unit in zip(GAUGES, units):
+        values = strains[f"{gauge}_strain"]
+        worst = int(np.argmax(np.abs(values)))
+        value, limit = float(values[worst]), STRAIN_LIMITS[gauge]
+        if abs(value) > limit:
+            hint = (f" (in microstrain? that is {value * 1e-6:g})" if abs(value) * 1e-6 <= limit
+                    else f" (in percent? that is {value * 1e-2:g})"
+                    if abs(value) * 1e-2 <= limit else "")
+            reading = "reaches" if unit == "strain" else "converts to"
+            raise DataFormatError(f"{csv_path}: column '{gauge}_{unit}' {reading} a strain of "
+                                  f"{value:g} (data row {worst + 1}), beyond +-{limit:g}: "
+                                  f"strain is in m/m, of order 1e-6 to 1e-1{hint}")
 
 
 # --------------------------------------------------------------------------- public loaders
@@ -531,6 +674,7 @@ def load_test(directory) -> ShpbTest:
             strains[f"{gauge}_strain"] = bridge_strain(table[column], settings)
         except DataFormatError as err:
             raise DataFormatError(f"{path / GAUGES_FILE}: column '{column}': {err}") from None
+    _check_strains(path / GAUGES_FILE, strains, units)
     return ShpbTest(setup=setup, time_s=table["time_s"], path=path, signal_units=units,
                     incident_bar_strain=strains["incident_bar_strain"],
                     transmitted_bar_strain=strains["transmitted_bar_strain"],
@@ -543,14 +687,49 @@ def load_summary(csv_path) -> TestSummary:
     if not csv_path.is_file():
         raise DataFormatError(f"{csv_path}: missing file")
     table = _read_csv_table(csv_path, SUMMARY_COLUMNS, exact_header=False)
+    lines = table["_line_numbers"]
     for column in SUMMARY_COLUMNS:
         not_positive = table[column] <= 0.0
         if not_positive.any():
             first = int(np.argmax(not_positive))
-            raise DataFormatError(f"{csv_path}: line {table['_line_numbers'][first]}: column "
+            raise DataFormatError(f"{csv_path}: line {lines[first]}: column "
                                   f"'{column}' must be positive, got {table[column][first]!r}")
+        for k, value in enumerate(table[column]):
+            check_range(f"{csv_path}: line {lines[k]}", f"column '{column}'", float(value),
+                        SUMMARY_RANGES[column])
+    rows = list(zip(table["strain_rate_per_s"], table["peak_stress_MPa"]))
+    for k, row in enumerate(rows):
+        if row in rows[:k]:
+            raise DataFormatError(f"{csv_path}: line {lines[k]} repeats line "
+                                  f"{lines[rows.index(row)]} ({row[0]:g} 1/s, {row[1]:g} MPa): "
+                                  "one row per test")
     return TestSummary(strain_rate_per_s=table["strain_rate_per_s"],
                        peak_stress_MPa=table["peak_stress_MPa"], path=csv_path)
+
+
+# Two rows of a summary table closer than this in strain rate are at the same rate (study
+# matches --rates to 0.1% too).
+SAME_RATE = 1e-3
+
+
+def check_summary_rates(summary: TestSummary, what: str):
+    """A summary table that a rate study or a diagnosis can use: at least two rows, one row
+    per strain rate (repeated tests at one rate averaged, or given as test directories).
+    A DataFormatError naming the lines otherwise."""
+    rates = np.asarray(summary.strain_rate_per_s, dtype=float)
+    where = summary.path if summary.path is not None else SUMMARY_FILE
+    if rates.size < 2:
+        raise DataFormatError(f"{where}: {rates.size} row; {what} needs at least two tests "
+                              "(at two strain rates)")
+    order = np.argsort(rates, kind="stable")
+    close = np.nonzero(np.diff(rates[order]) <= SAME_RATE * rates[order][1:])[0]
+    if close.size:
+        a, b = sorted((int(order[close[0]]), int(order[close[0] + 1])))
+        same = int(np.sum(np.abs(rates / rates[a] - 1) <= SAME_RATE))
+        raise DataFormatError(
+            f"{where}: lines {a + 2} and {b + 2} are both at {rates[a]:g} 1/s ({same} rows at "
+            f"that rate): {what} takes one row per strain rate; average repeated tests into "
+            "one row, or give them as test directories")
 
 
 def is_test_directory(path: Path) -> bool:

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from .compare import max_rms_percent
-from .data import load_test, load_test_set
+from .data import check_summary_rates, load_test, load_test_set
 from .errors import PeriShpbError, ReductionError
 from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
@@ -443,6 +443,15 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     if max_evaluations < 3:
         raise PeriShpbError("--max-evaluations must be at least 3 (the first bracket)")
     test_set = load_test_set(data)
+    if test_set.summary is not None:
+        check_summary_rates(test_set.summary, "diagnose")
+    count = len(test_set.tests) + (len(test_set.summary.strain_rate_per_s)
+                                   if test_set.summary is not None else 0)
+    if count < 2:
+        raise PeriShpbError(f"{data}: one test; diagnose needs at least two: its held-out "
+                            "check fits each extension without one test and predicts that "
+                            "test, which one test cannot do (bin/peri-shpb compare sets one "
+                            "test against the baseline)")
     out = Path(out)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     tests = [measure_waveform_test(t, seed + k) for k, t in enumerate(test_set.tests)]

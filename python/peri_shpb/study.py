@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .data import load_summary
+from .data import check_summary_rates, load_summary
 from .errors import PeriShpbError
 from .lammps import run_deck
 from .reduce import summary_dict
@@ -89,6 +89,7 @@ class StudyTest:
 def load_study_tests(csv_path: Path, rates: list[float] | None = None) -> list[StudyTest]:
     """The tests of a tests.csv, optionally only those at `rates` (matched to 0.1%)."""
     summary = load_summary(csv_path)
+    check_summary_rates(summary, "the study")
     paper = {}
     with open(csv_path, newline="", encoding="utf-8-sig") as handle:
         for row in csv.DictReader(handle):

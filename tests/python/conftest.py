@@ -19,3 +19,20 @@ def make_test_dir(tmp_path):
         truth = write_synthetic_test(directory, SyntheticSpec(**spec_fields))
         return directory, truth
     return make
+
+
+def pytest_terminal_summary(terminalreporter):
+    """The generated malformed-input set (test_malformed_inputs.py): how many cases, and
+    what became of them."""
+    import collections
+
+    module = sys.modules.get("test_malformed_inputs")
+    if module is None or not module.OUTCOMES:
+        return
+    counts = collections.Counter(outcome.split(":")[0] for _, outcome in module.OUTCOMES)
+    terminalreporter.write_sep("-", "malformed CLI inputs")
+    terminalreporter.write_line(f"{len(module.OUTCOMES)} cases: " + ", ".join(
+        f"{n} {outcome}" for outcome, n in counts.most_common()))
+    for case, outcome in module.OUTCOMES:
+        if not outcome.startswith("refused"):
+            terminalreporter.write_line(f"  {case}: {outcome}")
