@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import re
 import sys
 import warnings
 from pathlib import Path
 
+from . import jsonio
 from .errors import PeriShpbError
 
 PROG = "peri-shpb"
@@ -131,7 +131,7 @@ def run_reduce(args) -> int:
     options = reduction_options(args)
     reduction = reduce_test(load_test(args.directory), options)
     _write_results(reduction, args.out or args.directory, args.plot)
-    print(json.dumps(summary_dict(reduction), indent=2))
+    print(jsonio.dumps(summary_dict(reduction), indent=2))
     return 0
 
 
@@ -212,7 +212,7 @@ def run_synth(args) -> int:
     truth = write_synthetic_test(args.directory, spec, overwrite=args.force)
     expected = truth.to_json_dict()
     expected.pop("spec")
-    print(json.dumps(expected, indent=2))
+    print(jsonio.dumps(expected, indent=2))
     return 0
 
 
@@ -286,7 +286,7 @@ def run_simulate(args) -> int:
                                        nranks=args.np, material=args.material or
                                        "ZrB2-SiC-static", rate=args.rate, effects=effects,
                                        **discretisation_arguments(args))
-        print(json.dumps({k: comparison[k] for k in ("measured", "simulated", "residuals")},
+        print(jsonio.dumps({k: comparison[k] for k in ("measured", "simulated", "residuals")},
                          indent=2))
         return 0
     if args.rate is None:

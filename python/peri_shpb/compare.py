@@ -16,7 +16,6 @@ issue 6 (features of the discrepancy); fitting the library of effects to it is t
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import threading
@@ -25,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import jsonio
 from .data import load_test, load_test_set
 from .features import FEATURES
 from .reduce import ReductionOptions, reduce_test
@@ -167,7 +167,7 @@ def compare(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
               "summary": {key: summarise(rows, key) for key in FEATURES}}
     if rows:
         plot_peaks(out / "figures" / "peaks.png", rows)
-    (out / "compare.json").write_text(json.dumps(report, indent=2) + "\n")
+    (out / "compare.json").write_text(jsonio.dumps(report, indent=2) + "\n")
     (out / "compare.md").write_text(markdown(report))
     return report
 

@@ -22,6 +22,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from . import jsonio
 from .errors import DataFormatError
 
 GAUGES_FILE = "gauges.csv"
@@ -762,7 +763,7 @@ def write_test(directory, test: ShpbTest) -> Path:
     with bridge settings in ``test.setup.bridges`` is written in volts, as a lab records it."""
     path = Path(directory)
     path.mkdir(parents=True, exist_ok=True)
-    (path / TEST_FILE).write_text(json.dumps(test.setup.to_json_dict(), indent=2) + "\n",
+    (path / TEST_FILE).write_text(jsonio.dumps(test.setup.to_json_dict(), indent=2) + "\n",
                                   encoding="utf-8")
     header, columns = ["time_s"], [test.time_s]
     for gauge, settings in zip(GAUGES, test.setup.bridges):

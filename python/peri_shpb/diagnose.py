@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import jsonio
 from .compare import max_rms_percent
 from .data import check_summary_rates, load_test, load_test_set
 from .errors import PeriShpbError, ReductionError
@@ -267,11 +268,12 @@ class Simulator:
             except PeriShpbError:
                 # the closest run stands, with its rate noted in summary.json
                 info = json.loads((where / "summary.json").read_text())
-                amp, peak = info["pulse_amplitude_Pa"], info["peak_stress_MPa"]
+                amp, peak = info["pulse_amplitude_Pa"], jsonio.nan_for_none(
+                    info["peak_stress_MPa"])
             if not effects:
                 self.start_amplitude[test.name] = amp
             values = np.array([peak])
-        done.write_text(json.dumps({"effects": effects, "features": [
+        done.write_text(jsonio.dumps({"effects": effects, "features": [
             None if not math.isfinite(v) else v for v in values]}) + "\n")
         with self.lock:
             self.made += 1
@@ -498,7 +500,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
                           reason, resolution, noise_note, error_before)
     result["wall_s"] = time.time() - t0
     result["runs"] = {"made": simulator.made, "reused": simulator.reused}
-    (out / "report.json").write_text(json.dumps(result, indent=2) + "\n")
+    (out / "report.json").write_text(jsonio.dumps(result, indent=2) + "\n")
     from .diagnose_report import write_report
     write_report(out, result, tests, baseline, evaluations, fits)
     say(f"cause: {cause}. {reason}")

@@ -11,7 +11,6 @@ doc/peri_shpb_reduce.rst for the full description of each step.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import subprocess
 from dataclasses import dataclass, field
@@ -21,6 +20,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from . import jsonio
 from .data import ShpbTest, TestSet, TestSummary, is_test_directory, load_test
 from .errors import DataFormatError, PeriShpbError, ReductionError
 from .waves import (WaveSeparation, detect_pulse_foot, early_baseline, lowpass, moving_average,
@@ -616,7 +616,7 @@ def write_reduction(reduction: Reduction, directory) -> Tuple[Path, Path]:
                              reduction.stress_MPa, reduction.specimen_strain])
     np.savetxt(csv_path, table, fmt="%.10e", delimiter=",", header=",".join(REDUCED_COLUMNS),
                comments="")
-    json_path.write_text(json.dumps(summary_dict(reduction), indent=2) + "\n", encoding="utf-8")
+    json_path.write_text(jsonio.dumps(summary_dict(reduction), indent=2) + "\n", encoding="utf-8")
     return csv_path, json_path
 
 
@@ -678,7 +678,7 @@ def reduce_batch(data_dir, out_dir, options: Optional[ReductionOptions] = None,
             writer.writerow(["" if row[key] is None else
                              (row[key] if key == "test" else f"{row[key]:.10g}")
                              for key in BATCH_COLUMNS])
-    (out_dir / BATCH_REPORT_FILE).write_text(json.dumps({
+    (out_dir / BATCH_REPORT_FILE).write_text(jsonio.dumps({
         "data": str(data_dir), "reduced": [row["test"] for row in rows],
         "failed": [{"test": name, "error": message} for name, message in failures],
         "options": options.to_json_dict(),

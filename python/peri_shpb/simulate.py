@@ -10,7 +10,6 @@ log(rate) against log(amplitude), reusing every run.
 
 from __future__ import annotations
 
-import json
 import math
 import re
 import shutil
@@ -19,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import jsonio
 from .data import ShpbTest, TestSetup, load_test, write_test
 from .rundir import load_run, read_bar_record
 from .errors import PeriShpbError
@@ -284,7 +284,7 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
                 rate_within_tolerance=abs(best.summary["strain_rate_per_s"] / rate - 1) <= tolerance,
                 runs=[dict(amplitude_Pa=r.amplitude_Pa, **r.summary, wall_s=r.wall_s)
                       for r in history])
-    (out / "summary.json").write_text(json.dumps(info, indent=2) + "\n")
+    (out / "summary.json").write_text(jsonio.dumps(info, indent=2) + "\n")
     if not info["rate_within_tolerance"]:
         raise PeriShpbError(f"no amplitude within {max_runs} runs gave {rate:g} 1/s within "
                             f"{tolerance:.0%}; the closest is in {out}")
@@ -395,5 +395,5 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
                   "effects": effects or {}, "resolution": resolution,
                   "horizon_m": horizon or 3 * dx, "contact": contact, "wall_s": wall,
                   "pulse_duration_s": duration}
-    (out / "comparison.json").write_text(json.dumps(comparison, indent=2) + "\n")
+    (out / "comparison.json").write_text(jsonio.dumps(comparison, indent=2) + "\n")
     return comparison

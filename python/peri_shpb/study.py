@@ -35,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import jsonio
 from .data import check_summary_rates, load_summary
 from .errors import PeriShpbError
 from .lammps import run_deck
@@ -210,7 +211,10 @@ class RunCache:
         workdir = self.directory(test.rate, stage, amplitude, gc)
         result_file = workdir / "result.json"
         if result_file.exists():
-            run = Run(**json.loads(result_file.read_text()))
+            values = json.loads(result_file.read_text())
+            for key in ("strain_rate_per_s", "peak_stress_MPa"):   # null: not computed
+                values[key] = jsonio.nan_for_none(values[key])
+            run = Run(**values)
             self._report(test, run, reused=True)
             return run
         if workdir.exists():                   # an interrupted run: start it again
@@ -238,7 +242,7 @@ class RunCache:
                   particles=particles, bonds=bonds, wall_s=wall, steps=final_step,
                   failed=bool(len(thermo) and thermo[-1, 4] < 0.2 * thermo[:, 4].max()))
         tmp = result_file.with_suffix(".tmp")
-        tmp.write_text(json.dumps(asdict(run), indent=2) + "\n")
+        tmp.write_text(jsonio.dumps(asdict(run), indent=2) + "\n")
         tmp.replace(result_file)                # result.json appears only when complete
         self._report(test, run, reused=False)
         return run
@@ -545,7 +549,7 @@ def run_study(options: StudyOptions) -> dict:
         with open(out / "report.md", "a") as report:
             report.write("\n" + diagnosis_section(study["diagnosis"]))
     study["timings_s"] = timings
-    (out / "study.json").write_text(json.dumps(study, indent=2) + "\n")
+    (out / "study.json").write_text(jsonio.dumps(study, indent=2) + "\n")
     progress.say(f"study done in {(time.time() - progress.start) / 60:.1f} min: "
                  f"{out / 'report.md'}, {out / 'study.json'}")
     return study

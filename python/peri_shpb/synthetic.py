@@ -28,7 +28,6 @@ stress and the strain rate stay the closed forms above in every case.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -37,6 +36,7 @@ from typing import Optional, Tuple
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from . import jsonio
 from .data import GAUGES_FILE, TEST_FILE, ShpbTest, TestSetup, write_test
 from .errors import PeriShpbError
 from .waves import bar_area, bar_wave_speed
@@ -388,6 +388,6 @@ def write_synthetic_test(directory, spec: Optional[SyntheticSpec] = None,
         raise PeriShpbError(f"{directory / existing[0]}: already exists (use overwrite/--force)")
     test, truth = make_synthetic_test(spec)
     write_test(directory, test)
-    (directory / TRUTH_FILE).write_text(json.dumps(truth.to_json_dict(), indent=2) + "\n",
+    (directory / TRUTH_FILE).write_text(jsonio.dumps(truth.to_json_dict(), indent=2) + "\n",
                                         encoding="utf-8")
     return truth

@@ -3,7 +3,6 @@
 errors when LAMMPS or the decks cannot be found (issue 15)."""
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path

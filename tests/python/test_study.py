@@ -2,7 +2,9 @@
 standard errors, the data's own scatter, and the (pulse, G_c) inversion on a synthetic
 response with the run-to-run noise LAMMPS shows."""
 
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -80,3 +82,65 @@ def test_inversion_reaches_both_targets_through_noise(seed):
     d_rate, d_peak = best.errors(test)
     assert abs(d_rate) <= S.RATE_TOL and abs(d_peak) <= S.PEAK_TOL
     assert len(runs) <= S.MAX_RUNS
+
+
+# ------------------------------------------------------------------ study.json is JSON
+
+
+def strict_loads(text):
+    """A strict JSON parser: NaN, Infinity and -Infinity are not JSON."""
+    def refuse(name):
+        raise ValueError(f"{name} is not JSON")
+    return json.loads(text, parse_constant=refuse)
+
+
+def fake_dump(path, step=100):
+    """A damage dump of a disc split along y: the band |x| < 0.5 mm broken."""
+    xs = np.arange(-4.75e-3, 4.8e-3, 5e-4)
+    points = [(x, y) for x in xs for y in xs if x * x + y * y < 0.005 ** 2]
+    rows = [f"{k + 1} {x:.6g} {y:.6g} 0.0025 {1.0 if abs(x) < 5e-4 else 0.0} "
+            f"{1 if x < 0 else 2}" for k, (x, y) in enumerate(points)]
+    path.write_text("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ss ss ss\n"
+                    "-0.005 0.005\n-0.005 0.005\n0 0.005\nITEM: ATOMS id x y z f_PD[1] c_frag\n"
+                    .format(step, len(rows)) + "\n".join(rows) + "\n")
+
+
+def test_a_two_test_study_writes_strict_json(tmp_path, monkeypatch):
+    """Two tests fit a line exactly: its standard errors cannot be computed. study.json
+    says so with null, and a strict parser reads it (issue 17, item 10)."""
+    class DumpingCache(FakeCache):
+        def __init__(self, out, *args, **kwargs):
+            super().__init__(rate_scale=0.8, peak_scale=300.0, noise=0.0, seed=1)
+            self.out = out
+
+        def run(self, test, stage, amplitude, gc, dumps=False):
+            run = super().run(test, stage, amplitude, gc, dumps)
+            run.directory = f"runs/{test.label}/{stage}-{self.calls}"
+            (self.out / run.directory).mkdir(parents=True)
+            fake_dump(self.out / run.directory / "damage.final.dump")
+            fake_dump(self.out / run.directory / "damage.100.dump")
+            return run
+
+    monkeypatch.setattr(S, "RunCache", lambda out, *a, **k: DumpingCache(Path(out)))
+    data = tmp_path / "tests.csv"
+    data.write_text("strain_rate_per_s,peak_stress_MPa\n20,300\n40,400\n")
+    study = S.run_study(S.StudyOptions(out=tmp_path / "out", data=data, quiet=True,
+                                       figures=False, jobs=1))
+    text = (tmp_path / "out" / "study.json").read_text()
+    parsed = strict_loads(text)
+    assert parsed["fit"]["sigma_a"] is None and parsed["fit"]["sigma_b"] is None
+    assert math.isnan(study["fit"]["sigma_a"])            # what the code computed
+    rates = [row["strain_rate_per_s"] for row in parsed["per_rate"]]
+    gcs = [row["inverted_gc_J_m2"] for row in parsed["per_rate"]]
+    assert rates == [20.0, 40.0]
+    assert parsed["fit"]["a_J_m2_s"] == pytest.approx((gcs[1] - gcs[0]) / 20.0, rel=1e-9)
+
+
+def test_every_json_writer_turns_what_cannot_be_computed_into_null():
+    from peri_shpb import jsonio
+
+    value = {"nan": float("nan"), "inf": np.float64("inf"), "list": [1.0, -math.inf],
+             "array": np.array([0.5, np.nan]), "int": np.int64(3), "flag": np.bool_(True)}
+    text = jsonio.dumps(value)
+    assert strict_loads(text) == {"nan": None, "inf": None, "list": [1.0, None],
+                                  "array": [0.5, None], "int": 3, "flag": True}
