@@ -742,17 +742,25 @@ def is_test_directory(path: Path) -> bool:
     return path.is_dir() and ((path / GAUGES_FILE).exists() or (path / TEST_FILE).exists())
 
 
-def load_test_set(directory) -> TestSet:
-    """Load a test set: every test sub-directory (sorted by name) and tests.csv if present."""
+def test_set_contents(directory) -> tuple:
+    """(test sub-directories sorted by name, the tests.csv summary or None) of a test set,
+    the directories not yet loaded (a record can be hundreds of MB: load_test each in turn)."""
     path = _require_directory(directory, "test set")
     if (path / GAUGES_FILE).exists() or (path / TEST_FILE).exists():
         raise DataFormatError(f"{path}: is a single test directory, not a test set "
                               f"(a test set holds test directories and/or {SUMMARY_FILE})")
-    tests = [load_test(sub) for sub in sorted(path.iterdir()) if is_test_directory(sub)]
+    directories = [sub for sub in sorted(path.iterdir()) if is_test_directory(sub)]
     summary = load_summary(path / SUMMARY_FILE) if (path / SUMMARY_FILE).exists() else None
-    if not tests and summary is None:
+    if not directories and summary is None:
         raise DataFormatError(f"{path}: no test directories and no {SUMMARY_FILE} found")
-    return TestSet(tests=tests, summary=summary, path=path)
+    return directories, summary
+
+
+def load_test_set(directory) -> TestSet:
+    """Load a test set: every test sub-directory (sorted by name) and tests.csv if present."""
+    directories, summary = test_set_contents(directory)
+    return TestSet(tests=[load_test(sub) for sub in directories], summary=summary,
+                   path=Path(directory))
 
 
 # --------------------------------------------------------------------------- writers

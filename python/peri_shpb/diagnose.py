@@ -20,6 +20,7 @@ reused when the command is run again on the same DATA.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -34,7 +35,7 @@ import numpy as np
 
 from . import jsonio
 from .compare import max_rms_percent
-from .data import check_summary_rates, load_test, load_test_set
+from .data import check_summary_rates, load_test, test_set_contents
 from .errors import PeriShpbError, ReductionError
 from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
@@ -160,22 +161,63 @@ def gauge_noise(test, quiet_until_s: float) -> dict:
             for name in ("incident_bar_strain", "transmitted_bar_strain", "specimen_strain")}
 
 
-def measure_waveform_test(test, seed: int) -> MeasuredTest:
+GAUGE_NAMES = ("incident_bar_strain", "transmitted_bar_strain", "specimen_strain")
+
+
+def read_window_end(reduction, span_s: float) -> float:
+    """The last record time the reduction and the features of a test read: the first
+    passage (or the features' span) after the incident arrival, plus the longer gauge-to-face
+    travel time, plus a margin of a quarter pulse and 20 us (filters, feet)."""
+    travel = max(a.travel_time_s for a in reduction.alignment.values())
+    end = max(reduction.first_passage_s[1], reduction.incident_arrival_s + span_s)
+    return end + travel + 0.25 * reduction.incident_pulse_duration_s + 20e-6
+
+
+def cropped(test, end_s: float):
+    """The test with its record cut after end_s (the same object when nothing is cut)."""
+    n = int(np.searchsorted(test.time_s, end_s, side="right"))
+    if n >= test.time_s.size:
+        return test
+    return dataclasses.replace(test, time_s=test.time_s[:n],
+                               **{name: getattr(test, name)[:n] for name in GAUGE_NAMES})
+
+
+def same_features(a: np.ndarray, b: np.ndarray) -> bool:
+    return bool(np.array_equal(np.isnan(a), np.isnan(b)) and
+                np.allclose(a[~np.isnan(a)], b[~np.isnan(b)], rtol=1e-9, atol=0.0))
+
+
+def measure_waveform_test(test, seed: int, say=None) -> MeasuredTest:
+    """Features of a test and their noise: BOOTSTRAP copies with noise of each gauge's own
+    level added, reduced again. The copies are reduced over the part of the record the
+    reduction reads (read_window_end; checked to give the same features), so that a long
+    record costs the time and memory of its first passage; `say` gets progress lines."""
+    say = say or (lambda text: None)
     reduction = reduce_smoothed(test)
     span = min(2.0 * reduction.time_to_peak_s + 5e-6,
                reduction.time_s[-1] - reduction.incident_arrival_s)
     values = feature_vector(reduction, span)
     noise = gauge_noise(test, reduction.separation.foot.foot_time_s)
+    window = cropped(test, read_window_end(reduction, span))
+    if window is not test and not same_features(
+            feature_vector(reduce_smoothed(window), span), values):
+        window = test                 # the cut would change the features: use it all
+    size = test.time_s.size
+    say(f"  {test.name}: {size} samples; noise from {BOOTSTRAP} noisy copies of the "
+        f"{window.time_s.size} the reduction reads")
     rng = np.random.default_rng(seed)
     samples = []
-    for _ in range(BOOTSTRAP):
-        copy = type(test)(setup=test.setup, time_s=test.time_s, path=test.path, **{
-            name: getattr(test, name) + rng.normal(0.0, level, test.time_s.size)
+    for k in range(BOOTSTRAP):
+        # the noise is drawn for the whole record, as always, and cut with it
+        copy = dataclasses.replace(window, **{
+            name: getattr(window, name) + rng.normal(0.0, level, size)[:window.time_s.size]
             for name, level in noise.items()})
         try:
             samples.append(feature_vector(reduce_smoothed(copy), span))
         except ReductionError:
-            continue
+            pass
+        if (k + 1) % 8 == 0 and k + 1 < BOOTSTRAP:
+            say(f"  {test.name}: noisy copy {k + 1}/{BOOTSTRAP}")
     if len(samples) < BOOTSTRAP // 2:
         raise PeriShpbError(f"{test.path}: the reduction fails on most noisy copies of the "
                             "test; its noise is too large to diagnose")
@@ -444,35 +486,40 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
                             f"{', '.join(CANDIDATES)}")
     if max_evaluations < 3:
         raise PeriShpbError("--max-evaluations must be at least 3 (the first bracket)")
-    test_set = load_test_set(data)
-    if test_set.summary is not None:
-        check_summary_rates(test_set.summary, "diagnose")
-    count = len(test_set.tests) + (len(test_set.summary.strain_rate_per_s)
-                                   if test_set.summary is not None else 0)
+    directories, summary = test_set_contents(data)
+    if summary is not None:
+        check_summary_rates(summary, "diagnose")
+    count = len(directories) + (len(summary.strain_rate_per_s) if summary is not None else 0)
     if count < 2:
         raise PeriShpbError(f"{data}: one test; diagnose needs at least two: its held-out "
                             "check fits each extension without one test and predicts that "
                             "test, which one test cannot do (bin/peri-shpb compare sets one "
                             "test against the baseline)")
-    out = Path(out)
-    (out / "figures").mkdir(parents=True, exist_ok=True)
-    tests = [measure_waveform_test(t, seed + k) for k, t in enumerate(test_set.tests)]
-    noise_note = {"waveforms": "standard deviation of each gauge before the incident pulse, "
-                               f"propagated through the reduction by {BOOTSTRAP} noisy copies"}
-    if test_set.summary is not None:
-        rows, scatter, how = measure_summary(test_set.summary)
-        tests += rows
-        noise_note["summary"] = {"relative_noise_of_peaks": scatter, "how": how}
-    if not tests:
-        raise PeriShpbError(f"{data}: no test to diagnose")
-    jobs = jobs or max(1, (os.cpu_count() or 1) // nranks)
-    simulator = Simulator(out, resolution, nranks, jobs, quiet, horizon, contact)
     t0 = time.time()
+    simulator = None
 
     def say(text):
         if not quiet:
-            print(f"[{time.time() - t0:6.0f} s, {simulator.made} runs, {simulator.reused} "
-                  f"reused] {text}", flush=True)
+            runs = (f", {simulator.made} runs, {simulator.reused} reused" if simulator
+                    else "")
+            print(f"[{time.time() - t0:6.0f} s{runs}] {text}", flush=True)
+
+    # each test is read, measured and let go in turn: one record in memory at a time
+    tests = []
+    for k, directory in enumerate(directories):
+        megabytes = sum(f.stat().st_size for f in directory.iterdir() if f.is_file()) / 1e6
+        say(f"reading test {k + 1}/{len(directories)}, {directory.name} ({megabytes:.0f} MB)")
+        tests.append(measure_waveform_test(load_test(directory), seed + k, say))
+    noise_note = {"waveforms": "standard deviation of each gauge before the incident pulse, "
+                               f"propagated through the reduction by {BOOTSTRAP} noisy copies"}
+    if summary is not None:
+        rows, scatter, how = measure_summary(summary)
+        tests += rows
+        noise_note["summary"] = {"relative_noise_of_peaks": scatter, "how": how}
+    out = Path(out)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    jobs = jobs or max(1, (os.cpu_count() or 1) // nranks)
+    simulator = Simulator(out, resolution, nranks, jobs, quiet, horizon, contact)
 
     say(f"diagnose: {len(tests)} tests ({sum(t.kind == 'waveforms' for t in tests)} with "
         f"waveforms) at resolution {resolution}; {len(names)} extensions; output in {out}")

@@ -325,13 +325,19 @@ def fit_transmitted_lag(time_s, p1, p2, branch, max_lag_s: float) -> float:
             return float(target @ target)
         return float(target @ target - (target @ moved) ** 2 / norm)
 
-    step = float(np.median(np.diff(time_s)))
+    sample = float(np.median(np.diff(time_s)))
+    # the scan is at the sample step, but at most MAX_LAG_SCAN lags (a GS/s record would
+    # have tens of thousands); the bounded refinement then places the lag to 1e-4 sample
+    step = max(sample, 2.0 * max_lag_s / MAX_LAG_SCAN)
     lags = np.arange(-max_lag_s, max_lag_s + 0.5 * step, step)
     best = float(lags[int(np.argmin([misfit(lag) for lag in lags]))])
     refined = minimize_scalar(misfit, bounds=(max(best - step, -max_lag_s),
                                               min(best + step, max_lag_s)),
-                              method="bounded", options={"xatol": 1e-4 * step})
+                              method="bounded", options={"xatol": 1e-4 * sample})
     return float(refined.x)
+
+
+MAX_LAG_SCAN = 2000
 
 
 # A foot is placed to a small fraction of a microsecond only where the wave rises from it:

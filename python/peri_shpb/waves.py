@@ -252,8 +252,17 @@ def moving_average(time_s, signal, width_s: float) -> np.ndarray:
     width = int(round(width_s / np.median(np.diff(np.asarray(time_s, dtype=float)))))
     if width <= 1:
         return signal
+    if width > LONG_WINDOW:
+        # a running sum, O(n) whatever the width (a 1 us window on a GS/s record is 1000
+        # samples); the same window and edge padding as below, to rounding
+        from scipy.ndimage import uniform_filter1d
+        return uniform_filter1d(signal, size=width, mode="nearest", origin=0)
     padded = np.pad(signal, (width // 2, width - 1 - width // 2), mode="edge")
     return np.convolve(padded, np.ones(width) / width, mode="valid")
+
+
+# moving averages over more samples than this use a running sum instead of a convolution
+LONG_WINDOW = 32
 
 
 def uniform_interval(time_s, what: str) -> float:
