@@ -11,7 +11,6 @@ doc/peri_shpb_reduce.rst for the full description of each step.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import subprocess
 from dataclasses import dataclass, field
@@ -21,6 +20,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from . import jsonio
 from .data import ShpbTest, TestSet, TestSummary, is_test_directory, load_test
 from .errors import DataFormatError, PeriShpbError, ReductionError
 from .waves import (WaveSeparation, detect_pulse_foot, early_baseline, lowpass, moving_average,
@@ -325,13 +325,19 @@ def fit_transmitted_lag(time_s, p1, p2, branch, max_lag_s: float) -> float:
             return float(target @ target)
         return float(target @ target - (target @ moved) ** 2 / norm)
 
-    step = float(np.median(np.diff(time_s)))
+    sample = float(np.median(np.diff(time_s)))
+    # the scan is at the sample step, but at most MAX_LAG_SCAN lags (a GS/s record would
+    # have tens of thousands); the bounded refinement then places the lag to 1e-4 sample
+    step = max(sample, 2.0 * max_lag_s / MAX_LAG_SCAN)
     lags = np.arange(-max_lag_s, max_lag_s + 0.5 * step, step)
     best = float(lags[int(np.argmin([misfit(lag) for lag in lags]))])
     refined = minimize_scalar(misfit, bounds=(max(best - step, -max_lag_s),
                                               min(best + step, max_lag_s)),
-                              method="bounded", options={"xatol": 1e-4 * step})
+                              method="bounded", options={"xatol": 1e-4 * sample})
     return float(refined.x)
+
+
+MAX_LAG_SCAN = 2000
 
 
 # A foot is placed to a small fraction of a microsecond only where the wave rises from it:
@@ -616,7 +622,7 @@ def write_reduction(reduction: Reduction, directory) -> Tuple[Path, Path]:
                              reduction.stress_MPa, reduction.specimen_strain])
     np.savetxt(csv_path, table, fmt="%.10e", delimiter=",", header=",".join(REDUCED_COLUMNS),
                comments="")
-    json_path.write_text(json.dumps(summary_dict(reduction), indent=2) + "\n", encoding="utf-8")
+    json_path.write_text(jsonio.dumps(summary_dict(reduction), indent=2) + "\n", encoding="utf-8")
     return csv_path, json_path
 
 
@@ -678,7 +684,7 @@ def reduce_batch(data_dir, out_dir, options: Optional[ReductionOptions] = None,
             writer.writerow(["" if row[key] is None else
                              (row[key] if key == "test" else f"{row[key]:.10g}")
                              for key in BATCH_COLUMNS])
-    (out_dir / BATCH_REPORT_FILE).write_text(json.dumps({
+    (out_dir / BATCH_REPORT_FILE).write_text(jsonio.dumps({
         "data": str(data_dir), "reduced": [row["test"] for row in rows],
         "failed": [{"test": name, "error": message} for name, message in failures],
         "options": options.to_json_dict(),

@@ -2,14 +2,14 @@
 pulse amplitude chosen so that the specimen gauge sees a target strain rate.
 
 A run is examples/shpb/in.shpb at one resolution; its bar and specimen gauge records are
-assembled into the measured-data format (gauges.csv + test.json, see doc/data_format.rst)
-and reduced exactly as a lab test would be. The amplitude is found by a secant iteration on
+read as a test (rundir.load_run, as `reduce` reads a run directory) and reduced exactly as a
+lab test would be; the final directory also holds the test in the measured-data format
+(gauges.csv + test.json, see doc/data_format.rst). The amplitude is found by a secant iteration on
 log(rate) against log(amplitude), reusing every run.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import re
 import shutil
@@ -18,13 +18,32 @@ from pathlib import Path
 
 import numpy as np
 
+from . import jsonio
 from .data import ShpbTest, TestSetup, load_test, write_test
+from .rundir import load_run, read_bar_record
 from .errors import PeriShpbError
-from .lammps import ROOT, run_deck
+from .lammps import run_deck
 from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
+from .resources import examples_dir
 
-DECK = ROOT / "examples" / "shpb" / "in.shpb"
-INCLUDE = ROOT / "examples" / "brazil" / "brazil.include"
+
+def deck_path() -> Path:
+    """examples/shpb/in.shpb, the deck of simulate (found by resources.data_root)."""
+    return examples_dir() / "shpb" / "in.shpb"
+
+
+def include_path() -> Path:
+    """examples/brazil/brazil.include, the deck the per-rate decks and in.shpb include."""
+    return examples_dir() / "brazil" / "brazil.include"
+
+
+def __getattr__(name):
+    # DECK and INCLUDE were module constants: found when asked for, not at import
+    if name == "DECK":
+        return deck_path()
+    if name == "INCLUDE":
+        return include_path()
+    raise AttributeError(name)
 
 # particle spacing (m) of the disc, shared with `study`; the horizon is 3 dx unless given
 # (--horizon). Particles:
@@ -86,13 +105,17 @@ def log_counts(log: str) -> tuple[int, int]:
             int(re.search(r"fix peri/dg: (\d+) bonds", log).group(1)))
 
 
-def reduce_run(workdir: Path, rate: float | None, into: Path | None = None):
-    """A finished run as a lab test: its gauge records assembled into the measured-data
-    format in `into` (default the run's directory), read back and reduced like a lab test,
-    the reduction written beside it. Returns the Reduction."""
+def reduce_run(workdir: Path, rate: float | None, into: Path | None = None,
+               export: bool = False):
+    """A finished run reduced like a lab test, read straight from the run's files
+    (rundir.load_run, what `reduce RUNDIR` reads); the reduction (reduced.csv, summary.json)
+    is written into `into` (default the run's directory), and with `export` the test in the
+    measured-data format (gauges.csv + test.json) too. Returns the Reduction."""
     into = Path(into or workdir)
-    write_test(into, assemble_test(Path(workdir), rate))
-    reduction = reduce_test(load_test(into), ReductionOptions())
+    test = load_run(Path(workdir), rate)
+    reduction = reduce_test(test, ReductionOptions())
+    if export:
+        write_test(into, test)
     write_reduction(reduction, into)
     return reduction
 
@@ -168,26 +191,13 @@ class RunResult:
 
 def read_bar_gauges(path: Path) -> tuple[np.ndarray, np.ndarray]:
     """Bar clock and strain of the first gauge of a fix shpb/bar output file."""
-    lines = path.read_text().splitlines()
-    body = [l for l in lines if not l.startswith("#")]
-    data = np.loadtxt(body[1:], delimiter=",", ndmin=2)
-    return data[:, 0], data[:, 1]
+    _, time_s, strain = read_bar_record(Path(path))
+    return time_s, strain
 
 
 def assemble_test(workdir: Path, rate: float | None, stride: int = 5) -> ShpbTest:
-    """gauges.csv + test.json from the runs' outputs, on the bar clock."""
-    t_inc, e_inc = read_bar_gauges(workdir / "incident_bar.csv")
-    t_tra, e_tra = read_bar_gauges(workdir / "transmitted_bar.csv")
-    n = min(len(t_inc), len(t_tra))
-    t = t_inc[:n:stride]
-    spec = np.loadtxt(workdir / "specimen_gauge.txt", comments="#", ndmin=2)
-    # before the first specimen step the disc is at rest: its gauge reads 0
-    e_spec = np.interp(t, spec[:, 1], spec[:, 2], left=0.0, right=spec[-1, 2])
-    setup = TestSetup(incident_gauge_distance_m=GAUGE_DISTANCE_M,
-                      transmitted_gauge_distance_m=GAUGE_DISTANCE_M, strain_rate_per_s=rate,
-                      **SPECIMEN, **BAR)
-    return ShpbTest(setup=setup, time_s=t, incident_bar_strain=e_inc[:n:stride],
-                    transmitted_bar_strain=e_tra[:n:stride], specimen_strain=e_spec)
+    """The test of a run directory, on the bar clock (rundir.load_run)."""
+    return load_run(Path(workdir), rate, stride)
 
 
 def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: int,
@@ -195,14 +205,14 @@ def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: in
              effects: dict | None = None, horizon: float | None = None,
              contact: str = "penalty") -> RunResult:
     variables = dict(rate=rate, amp=amplitude, dur=duration, tmax=tmax,
-                     material=material, include=INCLUDE,
+                     material=material, include=include_path(),
                      **discretisation_variables(dx, horizon, contact),
                      **effect_variables(effects or {}, dx))
-    log, wall = run_deck(DECK, workdir, variables, nranks=nranks,
+    log, wall = run_deck(deck_path(), workdir, variables, nranks=nranks,
                          label=f"amplitude {amplitude / 1e6:7.2f} MPa:", total_time=tmax,
                          quiet=quiet)
-    shutil.copy(DECK, workdir / "in.shpb")
-    shutil.copy(INCLUDE, workdir / "brazil.include")
+    shutil.copy(deck_path(), workdir / "in.shpb")
+    shutil.copy(include_path(), workdir / "brazil.include")
     reduction = reduce_run(workdir, rate)
     particles, bonds = log_counts(log)
     return RunResult(amplitude, workdir, summary_dict(reduction), particles, bonds, wall)
@@ -264,6 +274,8 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
         target = out / item.name
         if item.is_file():
             shutil.copy(item, target)
+    # DIR is a test in the measured-data format too, as a lab would hand it over
+    write_test(out, load_run(best.directory, rate))
     info = dict(best.summary, resolution=resolution, particle_spacing_m=dx,
                 horizon_m=horizon or 3 * dx, contact=contact,
                 particles=best.particles, bonds=best.bonds, pulse_amplitude_Pa=best.amplitude_Pa,
@@ -273,7 +285,7 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
                 rate_within_tolerance=abs(best.summary["strain_rate_per_s"] / rate - 1) <= tolerance,
                 runs=[dict(amplitude_Pa=r.amplitude_Pa, **r.summary, wall_s=r.wall_s)
                       for r in history])
-    (out / "summary.json").write_text(json.dumps(info, indent=2) + "\n")
+    (out / "summary.json").write_text(jsonio.dumps(info, indent=2) + "\n")
     if not info["rate_within_tolerance"]:
         raise PeriShpbError(f"no amplitude within {max_runs} runs gave {rate:g} 1/s within "
                             f"{tolerance:.0%}; the closest is in {out}")
@@ -368,12 +380,12 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
     # dispersed over the gauge distance only (fix shpb/bar pulse_at)
     tmax = time[-1] if tmax is None else min(tmax, time[-1])
     variables = dict(**discretisation, rate=rate, pulse_file=pulse_file, pulse_table=1, tmax=tmax,
-                     tmin=min(tmin, tmax), tpost=tpost, material=material, include=INCLUDE,
+                     tmin=min(tmin, tmax), tpost=tpost, material=material, include=include_path(),
                      pulse_at=measured_test.setup.incident_gauge_distance_m,
                      **effect_variables(effects or {}, dx))
-    log, wall = run_deck(DECK, workdir, variables, nranks=nranks, label="measured pulse:",
+    log, wall = run_deck(deck_path(), workdir, variables, nranks=nranks, label="measured pulse:",
                          total_time=tmax, quiet=quiet)
-    simulated = reduce_run(workdir, rate, into=out)
+    simulated = reduce_run(workdir, rate, into=out, export=True)
     from .features import features
 
     comparison = {"measured": summary_dict(measured), "simulated": summary_dict(simulated),
@@ -384,5 +396,5 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
                   "effects": effects or {}, "resolution": resolution,
                   "horizon_m": horizon or 3 * dx, "contact": contact, "wall_s": wall,
                   "pulse_duration_s": duration}
-    (out / "comparison.json").write_text(json.dumps(comparison, indent=2) + "\n")
+    (out / "comparison.json").write_text(jsonio.dumps(comparison, indent=2) + "\n")
     return comparison
