@@ -31,8 +31,10 @@ OFFSETS = [(0.0, 0.0), (0.0, 0.25), (0.0, 0.5), (0.5, 0.0)]
 def run(law: str, dx: float, ox: float, oy: float, out: Path, ranks: int, extra: dict):
     tag = "".join(f"_{k}{v}".replace(" ", "-") for k, v in sorted(extra.items()) if v)
     work = out / f"{law}_dx{dx * 1e3:g}mm_ox{ox:g}_oy{oy:g}{tag}"
+    # the specimen gauge reads at its ends, so that the strain rate does not move with the
+    # lattice either (compute shpb/gauge reading ends)
     variables = dict(dx=dx, lattice_ox=ox, lattice_oy=oy, contact_law=law, tpost=0,
-                     include=INCLUDE, ndump=10 ** 9, **extra)
+                     include=INCLUDE, ndump=10 ** 9, gauge_reading="ends", **extra)
     log, wall = run_deck(DECK, work, variables, nranks=ranks, quiet=True)
     if "ERROR" in log:
         raise SystemExit(f"{work}: LAMMPS failed:\n" + "\n".join(

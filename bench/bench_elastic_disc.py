@@ -39,6 +39,7 @@ def main(argv=None):
             work = out / f"{law}_{dg.replace(' ', '-') or 'defaults'}"
             run_deck(ROOT / "examples/brazil/in.brazil_53.61", work,
                      dict(contact_law=law, dg=dg, gc=1e7, tmax=30e-6, tpost=0, ndump=10 ** 9,
+                          gauge_reading="ends",
                           dx=args.dx, include=ROOT / "examples/brazil/brazil.include"),
                      quiet=True)
             r = reduce_run(work, 53.61)

@@ -42,7 +42,8 @@ def main(argv=None):
 
     def invert(item):
         resolution, test = item
-        cache = RunCache(args.out, resolution, 1, progress, args.horizon * 1.00003, args.contact)
+        cache = RunCache(args.out, resolution, 1, progress, args.horizon * 1.00003, args.contact,
+                         dict(gauge_reading="ends"))
         runs = inversion_stage(cache, test)
         best = best_run(runs, test)
         return dict(resolution=resolution, spacing_m=cache.dx, rate=test.rate,

@@ -194,12 +194,17 @@ class RunCache:
     """Runs of the study, each in its own directory, reused when already done."""
 
     def __init__(self, root: Path, resolution: str, ranks: int, progress: Progress,
-                 horizon: float | None = None, contact: str = "penalty"):
+                 horizon: float | None = None, contact: str = "penalty",
+                 extra_variables: dict | None = None):
         self.root, self.resolution, self.ranks, self.progress = Path(root), resolution, ranks, \
             progress
         self.dx = spacing(resolution)
-        self.discretisation = discretisation_variables(self.dx, horizon, contact)
-        self.tag = discretisation_tag(resolution, horizon, contact)
+        # extra_variables: more brazil.include variables for every run (benchmarks), part
+        # of the run directories' name
+        self.discretisation = dict(discretisation_variables(self.dx, horizon, contact),
+                                   **(extra_variables or {}))
+        self.tag = discretisation_tag(resolution, horizon, contact) + "".join(
+            f"-{k}-{v}" for k, v in sorted((extra_variables or {}).items()))
 
     def directory(self, rate: float, stage: str, amplitude: float, gc: float) -> Path:
         return (self.root / "runs" / self.tag / f"{rate:g}"

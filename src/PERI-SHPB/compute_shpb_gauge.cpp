@@ -48,11 +48,11 @@ const char *face_side_name(GaugeFace face)
 
 /* ----------------------------------------------------------------------
    compute ID group shpb/gauge [center cx cy cz] [direction x|y|z] [length L] [width W]
-                               [face x|y|z lo|hi|none]
+                               [face x|y|z lo|hi|none] [reading centroids|ends]
 ------------------------------------------------------------------------- */
 
 ComputeShpbGauge::ComputeShpbGauge(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), center_user(0), width_user(0)
+    Compute(lmp, narg, arg), center_user(0), width_user(0), read_at_ends(0)
 {
   if (!atom->peri_flag)
     error->all(FLERR,
@@ -105,10 +105,20 @@ ComputeShpbGauge::ComputeShpbGauge(LAMMPS *lmp, int narg, char **arg) :
                    arg[iarg + 2]);
       normal_given = 1;
       iarg += 3;
+    } else if (strcmp(arg[iarg], "reading") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute shpb/gauge reading", error);
+      if (strcmp(arg[iarg + 1], "ends") == 0)
+        read_at_ends = 1;
+      else if (strcmp(arg[iarg + 1], "centroids") == 0)
+        read_at_ends = 0;
+      else
+        error->all(FLERR, "Unknown compute shpb/gauge reading '{}': use centroids or ends",
+                   arg[iarg + 1]);
+      iarg += 2;
     } else {
       error->all(FLERR,
                  "Unknown compute shpb/gauge keyword '{}' (known: center, direction, length, "
-                 "width, face)",
+                 "width, face, reading)",
                  arg[iarg]);
     }
   }
@@ -214,7 +224,7 @@ void ComputeShpbGauge::init()
                    id, AXIS_NAME[d], geom.center[0], geom.center[1], geom.center[2], geom.length,
                    geom.width, AXIS_NAME[nrm], face_side_name(geom.face),
                    sums.v[GaugeSums::N_MINUS], sums.v[GaugeSums::N_PLUS],
-                   sums.measured_length(geom.length));
+                   read_at_ends ? sums.measured_length(geom.length) : sums.span());
   }
 }
 
@@ -284,7 +294,8 @@ double ComputeShpbGauge::compute_scalar()
   GaugeSums sums;
   measure(sums);
   check_slabs(sums);
-  scalar = sums.strain(geom.length);
+  scalar = read_at_ends ? sums.strain(geom.length)
+                        : PeriShpb::gauge_strain(sums.displacement_difference(), sums.span());
   return scalar;
 }
 
@@ -300,8 +311,10 @@ void ComputeShpbGauge::compute_vector()
   GaugeSums sums;
   measure(sums);
   check_slabs(sums);
-  vector[0] = sums.strain(geom.length);
+  const double length = read_at_ends ? sums.measured_length(geom.length) : sums.span();
+  vector[0] = read_at_ends ? sums.strain(geom.length)
+                           : PeriShpb::gauge_strain(sums.displacement_difference(), length);
   vector[1] = sums.v[GaugeSums::N_MINUS] + sums.v[GaugeSums::N_PLUS];
-  vector[2] = vector[0] * sums.measured_length(geom.length);
-  vector[3] = sums.measured_length(geom.length);
+  vector[2] = vector[0] * length;
+  vector[3] = length;
 }
