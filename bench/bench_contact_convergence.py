@@ -17,7 +17,7 @@ import math
 import tempfile
 from pathlib import Path
 
-from bench_contact_offsets import run  # noqa: E402  (same folder)
+from bench_contact_offsets import add_run_arguments, run  # noqa: E402  (same folder)
 from scipy.optimize import brentq
 
 
@@ -41,12 +41,7 @@ def main(argv=None):
     parser.add_argument("--laws", nargs="+", default=["hertz"])
     parser.add_argument("--horizon", type=float, default=1.2e-3, help="m")
     parser.add_argument("--m", nargs="+", type=float, default=[3, 4, 5])
-    parser.add_argument("--dg", default="",
-                        help='keywords of fix peri/dg, e.g. "quadrature gauss 3 correction '
-                             'isotropic" (default: its defaults)')
-    parser.add_argument("--ranks", type=int, default=1)
-    parser.add_argument("--json", type=Path)
-    parser.add_argument("--out", type=Path, help="keep the runs here")
+    add_run_arguments(parser)
     args = parser.parse_args(argv)
     out = args.out or Path(tempfile.mkdtemp(prefix="bench_conv_"))
     rows = []

@@ -44,6 +44,16 @@ def run(law: str, dx: float, ox: float, oy: float, out: Path, ranks: int, extra:
                 rate_per_s=reduction.strain_rate_per_s, wall_s=wall)
 
 
+def add_run_arguments(parser):
+    """The options every objective-specimen benchmark shares."""
+    parser.add_argument("--dg", default="",
+                        help='keywords of fix peri/dg, e.g. "quadrature gauss 3 correction '
+                             'isotropic" (default: its defaults)')
+    parser.add_argument("--ranks", type=int, default=1)
+    parser.add_argument("--json", type=Path)
+    parser.add_argument("--out", type=Path, help="keep the runs here")
+
+
 def deviation(values):
     mean = sum(values) / len(values)
     return mean, max(abs(v - mean) for v in values) / mean * 100.0
@@ -57,12 +67,7 @@ def main(argv=None):
     parser.add_argument("--foundation-k", type=float, default=3e14, help="Pa/m")
     parser.add_argument("--spread", type=float, default=0.0,
                         help="kernel radius in m (fix shpb/bar spread_length); 0 = default")
-    parser.add_argument("--dg", default="",
-                        help='keywords of fix peri/dg, e.g. "quadrature gauss 3 correction '
-                             'isotropic" (default: its defaults)')
-    parser.add_argument("--ranks", type=int, default=1)
-    parser.add_argument("--json", type=Path)
-    parser.add_argument("--out", type=Path, help="keep the runs here")
+    add_run_arguments(parser)
     args = parser.parse_args(argv)
     out = args.out or Path(tempfile.mkdtemp(prefix="bench_contact_"))
     extra = dict(horizon=args.horizon, foundation_k=args.foundation_k,
