@@ -24,6 +24,26 @@ endif()
 
 find_package(MPI REQUIRED COMPONENTS CXX)
 
+# The bond loop is written for the vector units of the machine that builds it (AVX-512,
+# AVX2 or plain C++, see src/PERI-SHPB/peri_simd.h): by default the plugin is compiled for
+# that machine's instruction set. PERI_SHPB_NATIVE=OFF builds for generic x86-64 (or the
+# compiler's default target), which runs anywhere and is 5-7x slower in the bond loop.
+option(PERI_SHPB_NATIVE "compile for the instruction set of the building machine (-march=native)" ON)
+if(PERI_SHPB_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=native" PERI_SHPB_HAVE_MARCH_NATIVE)
+  if(PERI_SHPB_HAVE_MARCH_NATIVE)
+    set(PERI_SHPB_ARCH_FLAGS -march=native)
+  else()
+    message(WARNING "PERI_SHPB_NATIVE: the compiler does not take -march=native; portable build")
+  endif()
+endif()
+# -ffp-contract=off: scalar code is not fused into FMAs behind its back, so that reference
+# lengths and stretches round as in LAMMPS's own PERI package (built without contraction),
+# whatever the target; the vectorised bond loop asks for its FMAs explicitly
+set(PERI_SHPB_OPT_FLAGS -O3 ${PERI_SHPB_ARCH_FLAGS} -ffp-contract=off)
+message(STATUS "PERI-SHPB compile flags: ${PERI_SHPB_OPT_FLAGS}")
+
 # pure numerical kernels: no LAMMPS dependency, unit-tested on their own
 find_path(FFTW3_INCLUDE_DIR fftw3.h)
 find_library(FFTW3_LIBRARY NAMES fftw3)
@@ -33,7 +53,18 @@ endif()
 add_library(peri_shpb_kernels STATIC
   src/PERI-SHPB/peri_pmb_kernels.cpp
   src/PERI-SHPB/peri_material.cpp
+  src/PERI-SHPB/peri_gc_law.cpp
+  src/PERI-SHPB/peri_gc_law_constant.cpp
+  src/PERI-SHPB/peri_gc_law_linear.cpp
+  src/PERI-SHPB/peri_gc_law_power.cpp
   src/PERI-SHPB/peri_quadrature.cpp
+  src/PERI-SHPB/peri_quadrature_rule.cpp
+  src/PERI-SHPB/peri_quadrature_none.cpp
+  src/PERI-SHPB/peri_quadrature_lammps.cpp
+  src/PERI-SHPB/peri_quadrature_gauss.cpp
+  src/PERI-SHPB/peri_quadrature_reference.cpp
+  src/PERI-SHPB/peri_bond_table.cpp
+  src/PERI-SHPB/peri_restart_record.cpp
   src/PERI-SHPB/shpb_pulse.cpp
   src/PERI-SHPB/shpb_bar_solver.cpp
   src/PERI-SHPB/shpb_bar_properties.cpp
@@ -46,12 +77,22 @@ add_library(peri_shpb_kernels STATIC
   src/PERI-SHPB/shpb_specimen_surface.cpp)
 target_include_directories(peri_shpb_kernels PUBLIC src/PERI-SHPB ${FFTW3_INCLUDE_DIR})
 target_link_libraries(peri_shpb_kernels PUBLIC ${FFTW3_LIBRARY})
+# the kernels and everything that includes the bond loop's header get the same target
+target_compile_options(peri_shpb_kernels PUBLIC ${PERI_SHPB_OPT_FLAGS})
 
 # the plugin: thin LAMMPS styles on top of the kernels
 add_library(perishpbplugin MODULE
   src/PERI-SHPB/peri_shpb_plugin.cpp
   src/PERI-SHPB/pair_peri_pmb_rate.cpp
+  src/PERI-SHPB/pair_peri_pmb_rate_compat.cpp
+  src/PERI-SHPB/peri_rate_source.cpp
+  src/PERI-SHPB/peri_rate_constant.cpp
+  src/PERI-SHPB/peri_rate_variable.cpp
+  src/PERI-SHPB/peri_rate_local.cpp
   src/PERI-SHPB/fix_peri_dg.cpp
+  src/PERI-SHPB/peri_correction.cpp
+  src/PERI-SHPB/peri_correction_energy.cpp
+  src/PERI-SHPB/peri_correction_isotropic.cpp
   src/PERI-SHPB/fix_shpb_bar.cpp
   src/PERI-SHPB/compute_shpb_gauge.cpp
   src/PERI-SHPB/compute_peri_fragments.cpp)
@@ -61,6 +102,10 @@ target_link_libraries(perishpbplugin PRIVATE peri_shpb_kernels MPI::MPI_CXX)
 set_target_properties(perishpbplugin PROPERTIES PREFIX "" SUFFIX ".so"
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins LINK_FLAGS "-rdynamic")
 target_compile_options(perishpbplugin PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+# the bond loop alone, against a plain scalar loop (doc/performance.rst)
+add_executable(bench_bond_kernel bench/bench_bond_kernel.cpp)
+target_link_libraries(bench_bond_kernel PRIVATE peri_shpb_kernels)
 
 # where bin/lmp finds LAMMPS and the plugin
 file(WRITE ${CMAKE_BINARY_DIR}/lammps.env

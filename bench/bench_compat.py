@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""peri/pmb/rate compat against LAMMPS's own peri/pmb on LAMMPS's examples/peri/in.peri.pmb
+"""peri/pmb/rate/compat against LAMMPS's own peri/pmb on LAMMPS's examples/peri/in.peri.pmb
 (3487 particles, 1000 steps, a cylinder shattered by an indenter), run side by side on this
 machine: loop-time ratio, forces at steps 100 and 200, and the final broken-bond count.
 
@@ -33,7 +33,7 @@ compute         coord all coord/atom cutoff 0.0015001
 dump            c all custom 1000 counts.dump id c_coord c_1
 run             1000""")
     compat = original.replace("pair_style      peri/pmb\n",
-                              "pair_style      peri/pmb/rate compat\nfix PD all peri/dg\n")
+                              "pair_style      peri/pmb/rate/compat\nfix PD all peri/dg\n")
     compat = compat.replace("compute         1 all damage/atom\n", "")
     compat = compat.replace("run             1000", OUTPUT + """
 thermo_style    custom step pe f_PD[2]
@@ -55,7 +55,7 @@ def main():
         times["peri/pmb"].append(ref.loop_time())
         times["compat"].append(mine.loop_time())
         print(f"[{k + 1}/{args.repeat}] loop time peri/pmb {times['peri/pmb'][-1]:.3f} s, "
-              f"peri/pmb/rate compat {times['compat'][-1]:.3f} s", flush=True)
+              f"peri/pmb/rate/compat {times['compat'][-1]:.3f} s", flush=True)
 
     fr = {s: f for s, f in read_dump(work / "ref0" / "forces.dump")}
     fm = {s: f for s, f in read_dump(work / "compat0" / "forces.dump")}

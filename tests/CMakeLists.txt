@@ -7,7 +7,7 @@ add_executable(test_peri_pmb_kernels unit/test_peri_pmb_kernels.cpp)
 target_link_libraries(test_peri_pmb_kernels PRIVATE peri_shpb_kernels GTest::gtest_main)
 gtest_discover_tests(test_peri_pmb_kernels PROPERTIES LABELS unit)
 foreach(t test_bar_solver test_dispersion test_bar_properties test_shpb_gauge_kernel
-    test_peri_quadrature test_contact)
+    test_peri_quadrature test_contact test_peri_bond_table test_peri_restart_record)
   add_executable(${t} unit/${t}.cpp)
   target_link_libraries(${t} PRIVATE peri_shpb_kernels GTest::gtest_main)
   gtest_discover_tests(${t} PROPERTIES LABELS unit TIMEOUT 60)

@@ -6,8 +6,10 @@
 
 #include "fix_peri_dg.h"
 
+#include "peri_correction.h"
 #include "peri_pmb_kernels.h"
 #include "peri_quadrature.h"
+#include "peri_restart_record.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -24,6 +26,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -45,49 +48,42 @@ static double sheet_thickness(Pair *pair)
 /* ---------------------------------------------------------------------- */
 
 FixPeriDG::FixPeriDG(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), quadrature_mode(QUAD_AUTO), gauss_points(0), correction(0), first(1), version(0), maxpartner(1),
-    npartner(nullptr), partner(nullptr), r0(nullptr), weight(nullptr), modulus_factor(nullptr),
-    point_factor(nullptr), family_volume(nullptr),
-    intact_volume(nullptr), nintact(nullptr), strain_rate(nullptr), gc(nullptr), output(nullptr),
-    list(nullptr)
+    Fix(lmp, narg, arg), first(1), version(0), maxpartner(1), npartner(nullptr), partner(nullptr),
+    r0(nullptr), weight(nullptr), modulus_factor(nullptr), point_factor(nullptr),
+    family_volume(nullptr), intact_volume(nullptr), nintact(nullptr), strain_rate(nullptr),
+    gc(nullptr), output(nullptr), list(nullptr), forward_array(nullptr), forward_ncol(0),
+    forward_gc(false)
 {
   if (!atom->peri_flag)
     error->all(FLERR, "Fix peri/dg requires atom_style peri (it needs per-atom volumes)");
 
+  quadrature.name = "auto";
+  set_correction("none");
   int iarg = 3;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "quadrature") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix peri/dg quadrature", error);
-      if (strcmp(arg[iarg + 1], "auto") == 0)
-        quadrature_mode = QUAD_AUTO;
-      else if (strcmp(arg[iarg + 1], "none") == 0)
-        quadrature_mode = QUAD_NONE;
-      else if (strcmp(arg[iarg + 1], "lammps") == 0)
-        quadrature_mode = QUAD_LAMMPS;
-      else if (strcmp(arg[iarg + 1], "reference") == 0)
-        quadrature_mode = QUAD_REFERENCE;
-      else if (strcmp(arg[iarg + 1], "gauss") == 0) {
-        if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "fix peri/dg quadrature gauss N", error);
-        quadrature_mode = QUAD_GAUSS;
-        gauss_points = utils::inumeric(FLERR, arg[iarg + 2], false, lmp);
-        if (gauss_points < 1 || gauss_points > 16)
-          error->all(FLERR, "Fix peri/dg quadrature gauss takes 1 to 16 points per axis");
-        iarg++;
-      } else
-        error->all(FLERR,
-                   "Unknown fix peri/dg quadrature '{}': use auto, none, lammps, gauss N or "
-                   "reference",
-                   arg[iarg + 1]);
-      iarg += 2;
+      const std::string name = arg[iarg + 1];
+      const int nargs = PeriShpb::Quadrature::argument_count(name);
+      if (name != "auto" && nargs < 0) {
+        std::string known = "auto";
+        for (const auto &q : PeriShpb::Quadrature::names()) known += ", " + q;
+        error->all(FLERR, "Unknown fix peri/dg quadrature '{}': use {}", name, known);
+      }
+      if (iarg + 2 + MAX(nargs, 0) > narg)
+        utils::missing_cmd_args(
+            FLERR, "fix peri/dg quadrature " + PeriShpb::Quadrature::usage(name), error);
+      std::vector<double> args;
+      for (int k = 0; k < nargs; k++)
+        args.push_back(utils::inumeric(FLERR, arg[iarg + 2 + k], false, lmp));
+      if (name == "auto")
+        quadrature = PeriShpb::Quadrature{"auto", {}, nullptr};
+      else
+        set_quadrature(name, args);
+      iarg += 2 + MAX(nargs, 0);
     } else if (strcmp(arg[iarg], "correction") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix peri/dg correction", error);
-      if (strcmp(arg[iarg + 1], "none") == 0) correction = 0;
-      else if (strcmp(arg[iarg + 1], "energy") == 0) correction = 1;
-      else if (strcmp(arg[iarg + 1], "isotropic") == 0)
-        correction = 2;
-      else
-        error->all(FLERR, "Unknown fix peri/dg correction '{}': use none, energy or isotropic",
-                   arg[iarg + 1]);
+      set_correction(arg[iarg + 1]);
       iarg += 2;
     } else {
       error->all(FLERR, "Unknown fix peri/dg keyword '{}' (known: quadrature, correction)",
@@ -109,8 +105,7 @@ FixPeriDG::FixPeriDG(LAMMPS *lmp, int narg, char **arg) :
   maxexchange_dynamic = 1;
   maxexchange = 1 + PER_PARTNER * maxpartner + PER_ATOM;
 
-  fit_tensor = nullptr;    // only set while the isotropic fit runs
-  comm_forward = PeriShpb::QUARTIC_COMPONENTS;    // point factors (3) or a fit tensor (15)
+  comm_forward = MAX_FORWARD_COLUMNS;
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
@@ -120,6 +115,29 @@ FixPeriDG::FixPeriDG(LAMMPS *lmp, int narg, char **arg) :
     strain_rate[i] = gc[i] = 0.0;
   }
   array_atom = output;
+}
+
+void FixPeriDG::set_quadrature(const std::string &name, const std::vector<double> &args)
+{
+  try {
+    quadrature = PeriShpb::Quadrature::create(name, args, domain->dimension);
+  } catch (std::invalid_argument &e) {
+    error->all(FLERR, "Fix peri/dg: {}", e.what());
+  }
+}
+
+void FixPeriDG::set_correction(const std::string &name)
+{
+  correction = PeriSurfaceCorrection::create(lmp, name);
+  if (!correction)
+    error->all(FLERR, "Unknown fix peri/dg correction '{}': use {}", name,
+               PeriSurfaceCorrection::known_names());
+  correction_name_ = name;
+}
+
+void FixPeriDG::resolve_quadrature(const std::string &name)
+{
+  if (quadrature.name == "auto") set_quadrature(name, {});
 }
 
 /* ---------------------------------------------------------------------- */
@@ -156,24 +174,24 @@ int FixPeriDG::setmask()
 void FixPeriDG::init()
 {
   if (!force->pair || !force->pair_match("^peri/pmb/rate", 0))
-    error->all(FLERR, "Fix peri/dg requires pair_style peri/pmb/rate");
-  if (quadrature_mode == QUAD_AUTO)
+    error->all(FLERR, "Fix peri/dg requires pair_style peri/pmb/rate or peri/pmb/rate/compat");
+  if (quadrature.name == "auto")
     error->all(FLERR, "Fix peri/dg quadrature auto was not resolved by the pair style");
   // the lattice sets the weights when the family is built; a restored family has them already
-  if (quadrature_mode == QUAD_LAMMPS && first) {
+  if (quadrature.name == "lammps" && first) {
     if (!domain->lattice || domain->lattice->style == Lattice::NONE ||
         domain->lattice->xlattice != domain->lattice->ylattice ||
         domain->lattice->xlattice != domain->lattice->zlattice)
       error->all(FLERR, "Fix peri/dg quadrature lammps needs a cubic lattice (lattice command)");
   }
-  if (correction && force->pair_match("^peri/pmb/rate", 0)) {
+  if (correction_name_ != "none") {
     int dim;
     auto compat = (int *) force->pair->extract("compat", dim);
     if (compat && *compat)
       error->all(FLERR,
                  "Fix peri/dg correction {} is not available with pair_style "
-                 "peri/pmb/rate compat (compat mode reproduces peri/pmb)",
-                 correction == 2 ? "isotropic" : "energy");
+                 "peri/pmb/rate/compat (compat mode reproduces peri/pmb)",
+                 correction_name_);
   }
   if (first) {
     neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL)
@@ -196,7 +214,7 @@ double FixPeriDG::family_radius() const
   double delta_max = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = 1; j <= atom->ntypes; j++) delta_max = MAX(delta_max, horizon[i][j]);
-  if (quadrature_mode != QUAD_GAUSS && quadrature_mode != QUAD_REFERENCE) return delta_max;
+  if (!quadrature.rule->partial_cells()) return delta_max;
   double vmax = 0.0, vall;
   for (int i = 0; i < atom->nlocal; i++) vmax = MAX(vmax, atom->vfrac[i]);
   MPI_Allreduce(&vmax, &vall, 1, MPI_DOUBLE, MPI_MAX, world);
@@ -247,25 +265,15 @@ void FixPeriDG::build_family()
   int **firstneigh = list->firstneigh;
   const double lattice = domain->lattice ? domain->lattice->xlattice : 0.0;
 
-  const bool partial = quadrature_mode == QUAD_GAUSS || quadrature_mode == QUAD_REFERENCE;
-  const int dimension = domain->dimension;
-  const PeriShpb::PartialVolumeQuadrature gauss(MAX(gauss_points, 1), dimension);
+  const PeriShpb::QuadratureRule &rule = *quadrature.rule;
+  const bool partial = rule.partial_cells();
   const double reach = family_radius();
-  // quadrature weight of partner j seen from i: the share of j's cell inside i's horizon
+  // quadrature weight of partner j seen from i
   auto partner_weight = [&](int i, int j, double rsq) -> double {
     const double delta = horizon[type[i]][type[j]];
-    if (!partial) {
-      if (rsq > delta * delta) return 0.0;
-      return (quadrature_mode == QUAD_LAMMPS)
-          ? PeriShpb::lammps_horizon_volume_scale(sqrt(rsq), delta, lattice)
-          : 1.0;
-    }
-    if (rsq > reach * reach) return 0.0;
+    if (rsq > (partial ? reach * reach : delta * delta)) return 0.0;
     const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-    const double h = cell_size(vfrac[j]);
-    if (quadrature_mode == QUAD_REFERENCE)
-      return PeriShpb::partial_volume_fraction_reference(xi, delta, h, dimension);
-    return gauss.weight(xi, delta, h);
+    return rule.weight(xi, sqrt(rsq), delta, cell_size(vfrac[j]), lattice);
   };
 
   // count first so that the 2d arrays get their final width once
@@ -313,8 +321,7 @@ void FixPeriDG::build_family()
     intact_volume[i] = family_volume[i];
     point_factor[i][0] = point_factor[i][1] = point_factor[i][2] = 1.0;
   }
-  if (correction == 1) surface_correction(ilist, inum);
-  if (correction == 2) isotropic_correction(ilist, inum);
+  correction->apply(*this, ilist, inum);
 
   if (domain->xperiodic || domain->yperiodic || domain->zperiodic) {
     for (int i = 0; i < nlocal; i++)
@@ -335,232 +342,52 @@ void FixPeriDG::build_family()
     utils::logmesg(lmp,
                    "fix peri/dg: {} bonds, {:.4g} partners per particle, quadrature {}, "
                    "surface correction {}\n",
-                   nbond / 2, atom->natoms ? (double) nbond / atom->natoms : 0.0, quadrature_name(),
-                   correction == 2 ? "isotropic" : (correction ? "energy" : "none"));
+                   nbond / 2, atom->natoms ? (double) nbond / atom->natoms : 0.0, quadrature.name,
+                   correction_name_);
 }
 
 /* ----------------------------------------------------------------------
-   energy-equivalence surface correction (Madenci & Oterkus): per-point, per-axis factors
-   g_k = W_classical / W_PD,k under uniaxial strain along k, combined per bond by the
-   ellipsoidal rule into the bond's micro-modulus factor
+   forward communication: a per-atom array of a surface correction, or the points' G_c
 ------------------------------------------------------------------------- */
 
-void FixPeriDG::surface_correction(int *ilist, int inum)
+void FixPeriDG::forward_columns(double **array, int ncolumns)
 {
-  int dim;
-  auto cmod = (double **) force->pair->extract("micro_modulus", dim);
-  auto horizon = (double **) force->pair->extract("horizon", dim);
-  double **x = atom->x;
-  double *vfrac = atom->vfrac;
-  int *type = atom->type;
-  const int dimension = domain->dimension;
-  const double sheet = sheet_thickness(force->pair);
-  std::vector<double> vec, vol, w;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    vec.clear();
-    vol.clear();
-    w.clear();
-    for (int jj = 0; jj < npartner[i]; jj++) {
-      const int j = domain->closest_image(i, atom->map(partner[i][jj]));
-      if (j < 0) error->one(FLERR, "Fix peri/dg: a partner is missing while building the family");
-      for (int k = 0; k < 3; k++) vec.push_back(x[j][k] - x[i][k]);
-      vol.push_back(vfrac[j]);
-      w.push_back(weight[i][jj]);
-    }
-    const double c = cmod[type[i]][type[i]];
-    const double youngs =
-        PeriShpb::youngs_modulus_of_micro_modulus(c, horizon[type[i]][type[i]], dimension, sheet);
-    PeriShpb::surface_correction_factors(npartner[i], vec.data(), vol.data(), w.data(), c, youngs,
-                                         dimension, point_factor[i]);
-  }
-  // partners' factors: ghosts need them too
-  comm->forward_comm(this);
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    for (int jj = 0; jj < npartner[i]; jj++) {
-      const int j = domain->closest_image(i, atom->map(partner[i][jj]));
-      const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-      modulus_factor[i][jj] = PeriShpb::bond_modulus_factor(xi, point_factor[i], point_factor[j]);
-    }
-  }
+  if (ncolumns < 1 || ncolumns > MAX_FORWARD_COLUMNS)
+    error->all(FLERR, "Fix peri/dg: cannot forward {} columns", ncolumns);
+  forward_array = array;
+  forward_ncol = ncolumns;
+  comm->forward_comm(this, ncolumns);
+  forward_array = nullptr;
 }
 
-/* ----------------------------------------------------------------------
-   isotropic surface correction: per-bond factors f_ij >= ISO_MIN_FACTOR fitted so that each
-   point's bond-based stiffness tensor is the isotropic one (least squares over all points,
-   Tikhonov term towards 1), by ISO_SWEEPS projected-gradient sweeps with Nesterov momentum.
-   Every sweep is a Jacobi sweep (all bonds from the residuals of the previous iterate), and the
-   residual tensors of ghost partners are communicated before it: the result does not depend on
-   the number of ranks, and both ends of a bond compute the same factor.
-------------------------------------------------------------------------- */
-
-static constexpr int ISO_SWEEPS = 200;
-static constexpr double ISO_MIN_FACTOR = 0.05;
-static constexpr double ISO_ALPHA = 1e-3;
-
-void FixPeriDG::isotropic_correction(int *ilist, int inum)
+void FixPeriDG::forward_point_gc()
 {
-  constexpr int NQ = PeriShpb::QUARTIC_COMPONENTS;
-  int dim;
-  auto cmod = (double **) force->pair->extract("micro_modulus", dim);
-  auto horizon = (double **) force->pair->extract("horizon", dim);
-  double **x = atom->x;
-  double *vfrac = atom->vfrac;
-  int *type = atom->type;
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-
-  // partner index of every slot (closest image), and the bond weights a = c |xi| V w / 2
-  std::vector<int> first_slot(nlocal + 1, 0);
-  for (int ii = 0; ii < inum; ii++) first_slot[ilist[ii] + 1] = npartner[ilist[ii]];
-  for (int i = 0; i < nlocal; i++) first_slot[i + 1] += first_slot[i];
-  const int nslot = first_slot[nlocal];
-  std::vector<int> other(nslot);
-  std::vector<double> bond_weight(nslot), iterate(nslot, 1.0), previous(nslot, 1.0);
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    for (int jj = 0; jj < npartner[i]; jj++) {
-      const int j = domain->closest_image(i, atom->map(partner[i][jj]));
-      if (j < 0) error->one(FLERR, "Fix peri/dg: a partner is missing while building the family");
-      const int s = first_slot[i] + jj;
-      other[s] = j;
-      bond_weight[s] = 0.5 * cmod[type[i]][type[j]] * r0[i][jj] * vfrac[j] * weight[i][jj];
-    }
-  }
-  // the isotropic stiffness of point i, from the Young's modulus its micro-modulus stands for
-  // (the inverse of micro_modulus_3d / micro_modulus_2d)
-  const int dimension = domain->dimension;
-  const double sheet = sheet_thickness(force->pair);
-  auto stiffness = [&](int i, double *out) {
-    const double youngs = PeriShpb::youngs_modulus_of_micro_modulus(
-        cmod[type[i]][type[i]], horizon[type[i]][type[i]], dimension, sheet);
-    PeriShpb::isotropic_bond_stiffness(youngs, out, dimension);
-  };
-  auto monomials = [&](int i, int j, double *t) {
-    const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-    PeriShpb::quartic_monomials(xi, t);
-  };
-  // point tensors sum_j a_ij f_ij T_ij (minus C if subtract) of the owned points, into fit_tensor
-  std::vector<double> target(NQ);
-  auto point_tensors = [&](const std::vector<double> &factor, bool subtract) {
-    double t[NQ];
-    for (int i = 0; i < nlocal; i++) {
-      double *out = fit_tensor[i];
-      for (int d = 0; d < NQ; d++) out[d] = 0.0;
-      for (int s = first_slot[i]; s < first_slot[i + 1]; s++) {
-        monomials(i, other[s], t);
-        for (int d = 0; d < NQ; d++) out[d] += bond_weight[s] * factor[s] * t[d];
-      }
-      if (subtract) {
-        stiffness(i, target.data());
-        for (int d = 0; d < NQ; d++) out[d] -= target[d];
-      }
-    }
-  };
-
-  memory->create(fit_tensor, MAX(nall, 1), NQ, "peri/dg:fit_tensor");
-  double **curvature = nullptr;
-  memory->create(curvature, MAX(nall, 1), NQ, "peri/dg:curvature");
-  point_tensors(iterate, false);
-  comm->forward_comm(this);
-  for (int i = 0; i < nall; i++)
-    for (int d = 0; d < NQ; d++) curvature[i][d] = fit_tensor[i][d];
-
-  // residuals of the start (every factor 1); each sweep then updates all bonds from them and
-  // accumulates the tensors of the new iterate in the same pass (one monomial evaluation per
-  // bond and sweep), and forwards the new residuals to the ghosts
-  std::vector<double> accum((size_t) nlocal * NQ);
-  point_tensors(iterate, true);
-  comm->forward_comm(this);
-  double t[NQ];
-  for (int sweep = 0; sweep < ISO_SWEEPS; sweep++) {
-    const double beta = PeriShpb::isotropic_fit_momentum(sweep);
-    for (int i = 0; i < nlocal; i++) {
-      double *sum = &accum[(size_t) i * NQ];
-      for (int d = 0; d < NQ; d++) sum[d] = 0.0;
-      for (int s = first_slot[i]; s < first_slot[i + 1]; s++) {
-        const int j = other[s];
-        monomials(i, j, t);
-        const double next = PeriShpb::isotropic_fit_update(
-            bond_weight[s], t, fit_tensor[i], fit_tensor[j], curvature[i], curvature[j], iterate[s],
-            ISO_ALPHA, ISO_MIN_FACTOR);
-        iterate[s] = next + beta * (next - previous[s]);
-        previous[s] = next;
-        for (int d = 0; d < NQ; d++) sum[d] += bond_weight[s] * iterate[s] * t[d];
-      }
-    }
-    for (int i = 0; i < nlocal; i++) {
-      stiffness(i, target.data());
-      for (int d = 0; d < NQ; d++) fit_tensor[i][d] = accum[(size_t) i * NQ + d] - target[d];
-    }
-    comm->forward_comm(this);
-  }
-  memory->destroy(curvature);
-  memory->destroy(fit_tensor);
-  fit_tensor = nullptr;
-
-  // per-point output: the mean factor of the point's bonds, weighted as a uniform stretch
-  // weights their energy (|xi| V w), the same in the three columns
-  double mymin = 1.0, mymax = 1.0, allmin, allmax;
-  for (int i = 0; i < nlocal; i++) {
-    double stiffened = 0.0, plain = 0.0;
-    for (int s = first_slot[i]; s < first_slot[i + 1]; s++) {
-      modulus_factor[i][s - first_slot[i]] = previous[s];
-      mymin = MIN(mymin, previous[s]);
-      mymax = MAX(mymax, previous[s]);
-      stiffened += previous[s] * bond_weight[s];
-      plain += bond_weight[s];
-    }
-    const double mean = plain > 0.0 ? stiffened / plain : 1.0;
-    point_factor[i][0] = point_factor[i][1] = point_factor[i][2] = mean;
-  }
-  MPI_Allreduce(&mymin, &allmin, 1, MPI_DOUBLE, MPI_MIN, world);
-  MPI_Allreduce(&mymax, &allmax, 1, MPI_DOUBLE, MPI_MAX, world);
-  if (comm->me == 0)
-    utils::logmesg(lmp,
-                   "fix peri/dg: isotropic correction, {} sweeps, bond factors {:.4g} to {:.4g}\n",
-                   ISO_SWEEPS, allmin, allmax);
+  forward_gc = true;
+  comm->forward_comm(this, 1);
+  forward_gc = false;
 }
 
 int FixPeriDG::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
 {
   int m = 0;
-  if (fit_tensor) {
-    for (int k = 0; k < n; k++)
-      for (int d = 0; d < PeriShpb::QUARTIC_COMPONENTS; d++) buf[m++] = fit_tensor[list_[k]][d];
+  if (forward_gc) {
+    for (int k = 0; k < n; k++) buf[m++] = gc[list_[k]];
     return m;
   }
   for (int k = 0; k < n; k++)
-    for (int d = 0; d < 3; d++) buf[m++] = point_factor[list_[k]][d];
+    for (int d = 0; d < forward_ncol; d++) buf[m++] = forward_array[list_[k]][d];
   return m;
 }
 
 void FixPeriDG::unpack_forward_comm(int n, int first_, double *buf)
 {
   int m = 0;
-  if (fit_tensor) {
-    for (int i = first_; i < first_ + n; i++)
-      for (int d = 0; d < PeriShpb::QUARTIC_COMPONENTS; d++) fit_tensor[i][d] = buf[m++];
+  if (forward_gc) {
+    for (int i = first_; i < first_ + n; i++) gc[i] = buf[m++];
     return;
   }
   for (int i = first_; i < first_ + n; i++)
-    for (int d = 0; d < 3; d++) point_factor[i][d] = buf[m++];
-}
-
-const char *FixPeriDG::quadrature_name() const
-{
-  switch (quadrature_mode) {
-    case QUAD_NONE:
-      return "none";
-    case QUAD_LAMMPS:
-      return "lammps";
-    case QUAD_GAUSS:
-      return "gauss";
-    case QUAD_REFERENCE:
-      return "reference";
-  }
-  return "auto";
+    for (int d = 0; d < forward_ncol; d++) forward_array[i][d] = buf[m++];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -731,33 +558,66 @@ int FixPeriDG::unpack_exchange(int nlocal, double *buf)
 
 /* ---------------------------------------------------------------------- */
 
+// a named record (peri_restart_record.h): whether the family is built, the widest family,
+// the quadrature (name and arguments) and the surface correction
 void FixPeriDG::write_restart(FILE *fp)
 {
-  if (comm->me == 0) {
-    double list[5] = {(double) first, (double) maxpartner, (double) quadrature_mode,
-                      (double) gauss_points, (double) correction};
-    int size = 5 * sizeof(double);
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 5, fp);
-  }
+  if (comm->me != 0) return;
+  PeriShpb::RestartRecord rec;
+  rec.add("first", (double) first);
+  rec.add("maxpartner", (double) maxpartner);
+  rec.add("quadrature", quadrature.coefficients, {quadrature.name});
+  rec.add("correction", std::vector<double>{}, {correction_name_});
+  const std::string bytes = rec.serialise();
+  int size = (int) bytes.size();
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(bytes.data(), 1, bytes.size(), fp);
 }
 
 void FixPeriDG::restart(char *buf)
 {
-  auto list = (double *) buf;
-  first = static_cast<int>(list[0]);
-  maxpartner = static_cast<int>(list[1]);
-  const int stored_mode = static_cast<int>(list[2]);
-  if (quadrature_mode == QUAD_AUTO) {
-    quadrature_mode = stored_mode;
-    gauss_points = static_cast<int>(list[3]);
+  std::string stored_quadrature, stored_correction;
+  std::vector<double> stored_args;
+  if (PeriShpb::RestartRecord::recognise(buf, sizeof(std::int32_t))) {
+    try {
+      const auto rec = PeriShpb::RestartRecord::parse(buf, PeriShpb::RestartRecord::length(buf));
+      first = static_cast<int>(rec.number("first"));
+      maxpartner = static_cast<int>(rec.number("maxpartner"));
+      const auto &q = rec.get("quadrature");
+      const auto &c = rec.get("correction");
+      if (q.words.size() != 1 || c.words.size() != 1) throw std::invalid_argument("bad names");
+      stored_quadrature = q.words[0];
+      stored_args = q.numbers;
+      stored_correction = c.words[0];
+    } catch (std::invalid_argument &e) {
+      error->all(FLERR, "Fix peri/dg: the restart file's record is unreadable: {}", e.what());
+    }
+  } else {
+    // the positional record of an older PERI-SHPB: first, maxpartner, quadrature (0 none,
+    // 1 lammps, 2 gauss, 3 reference), Gauss points, correction (0 none, 1 energy, 2 isotropic)
+    auto list = (double *) buf;
+    static const char *old_quadrature[4] = {"none", "lammps", "gauss", "reference"};
+    static const char *old_correction[3] = {"none", "energy", "isotropic"};
+    const int mode = static_cast<int>(list[2]), corr = static_cast<int>(list[4]);
+    if (mode < 0 || mode > 3 || corr < 0 || corr > 2)
+      error->all(FLERR, "Fix peri/dg: the restart file holds a record this version cannot read");
+    first = static_cast<int>(list[0]);
+    maxpartner = static_cast<int>(list[1]);
+    stored_quadrature = old_quadrature[mode];
+    if (mode == 2) stored_args = {list[3]};
+    stored_correction = old_correction[corr];
   }
-  if (static_cast<int>(list[4]) != correction)
-    error->all(FLERR, "Fix peri/dg correction differs from the one in the restart file");
-  if (stored_mode != quadrature_mode)
+  if (quadrature.name == "auto") set_quadrature(stored_quadrature, stored_args);
+  if (stored_correction != correction_name_)
     error->all(FLERR,
-               "Fix peri/dg quadrature differs from the one in the restart file; the bond "
-               "family stored there was built with the other one");
+               "Fix peri/dg correction {} differs from the one in the restart file ({}); the "
+               "family stored there was corrected with that one",
+               correction_name_, stored_correction);
+  if (stored_quadrature != quadrature.name || stored_args != quadrature.coefficients)
+    error->all(FLERR,
+               "Fix peri/dg quadrature {} differs from the one in the restart file ({}); the "
+               "bond family stored there was built with the other one",
+               quadrature.name, stored_quadrature);
   allocate_partners(atom->nmax);
   version++;
 }

@@ -12,19 +12,23 @@ FixStyle(peri/dg,FixPeriDG);
 #define LMP_FIX_PERI_DG_H
 
 #include "fix.h"
+#include "peri_quadrature.h"
+
+#include <memory>
+#include <string>
 
 namespace LAMMPS_NS {
 
+class PeriSurfaceCorrection;
+
 // Owns the peridynamic bond family of every particle: partner tags, reference lengths,
-// per-bond quadrature weights, and the per-point state a rate-dependent PMB needs
-// (family and intact volume for damage, strain rate, G_c). pair_style peri/pmb/rate
-// reads and updates these arrays directly.
+// per-bond quadrature weights and micro-modulus factors, the damage bookkeeping, and the
+// strain rate and G_c of every point. The pair style reads the family through family(),
+// breaks bonds through break_bond() and sets the point state through set_point(); the fix
+// knows nothing of the pair style beyond what Pair::extract() offers (horizon,
+// micro_modulus, thickness, compat).
 class FixPeriDG : public Fix {
-  friend class PairPeriPMBRate;
-
  public:
-  enum Quadrature { QUAD_AUTO = -1, QUAD_NONE = 0, QUAD_LAMMPS = 1, QUAD_GAUSS = 2, QUAD_REFERENCE = 3 };
-
   FixPeriDG(class LAMMPS *, int, char **);
   ~FixPeriDG() override;
   int setmask() override;
@@ -50,55 +54,95 @@ class FixPeriDG : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
 
-  int quadrature() const { return quadrature_mode; }
-  // the pair style settles 'auto' before the family is built: peri/pmb's scaling in compat mode
-  void resolve_quadrature(int mode)
-  {
-    if (quadrature_mode == QUAD_AUTO) quadrature_mode = mode;
-  }
-  bigint family_version() const { return version; }
-  bool family_built() const { return !first; }
-  // Mark bond slot of local atom i broken; partner_volume_weight = V_j * w_ij.
-  void break_bond(int i, int slot, double partner_volume_weight)
-  {
-    partner[i][slot] = 0;
-    intact_volume[i] -= partner_volume_weight;
-    nintact[i] -= 1.0;
-  }
-  int find_slot(int i, tagint partner_tag) const;
-  // read-only views of the family for computes: partner count and partner tags (0 = broken)
-  // of each owned atom; the pointers change when the arrays grow, so fetch them every time
+  // --- the family, read-only: per owned atom its partners (tag 0 = broken), reference
+  // lengths, quadrature weights and micro-modulus factors; the pointers change when the
+  // arrays grow, so fetch the view every time
+  struct FamilyView {
+    const int *npartner;
+    const tagint *const *partner;
+    const double *const *r0;
+    const double *const *weight;
+    const double *const *modulus_factor;
+  };
+  FamilyView family() const { return {npartner, partner, r0, weight, modulus_factor}; }
   const int *partner_counts() const { return npartner; }
   const tagint *const *partner_tags() const { return partner; }
+  bool family_built() const { return !first; }
+  bigint family_version() const { return version; }    // bumped when (re)built or restored
+  int find_slot(int i, tagint partner_tag) const;
+  // Break bond slot of local atom i: its damage loses the partner's volume times the bond's
+  // quadrature weight.
+  void break_bond(int i, int slot, double partner_volume)
+  {
+    partner[i][slot] = 0;
+    intact_volume[i] -= partner_volume * weight[i][slot];
+    nintact[i] -= 1.0;
+  }
+
+  // --- the quadrature and the surface correction, by name
+  const std::string &quadrature_name() const { return quadrature.name; }
+  // the pair style settles 'auto' before the family is built (peri/pmb/rate/compat: lammps)
+  void resolve_quadrature(const std::string &name);
+  const std::string &correction_name() const { return correction_name_; }
+
+  // --- the strain rate and G_c of each point, as the pair style's rate source set them
+  const double *point_rate() const { return strain_rate; }
+  const double *point_gc() const { return gc; }    // ghosts: after forward_point_gc()
+  void set_point(int i, double rate, double gc_value)
+  {
+    strain_rate[i] = rate;
+    gc[i] = gc_value;
+  }
+  void forward_point_gc();
+
+  // --- for the surface corrections (peri_correction_*.cpp), while the family is built: the
+  // arrays they set (modulus_factor per bond, point_factor g_x g_y g_z per point), and a
+  // forward communication of any per-atom array of up to 15 columns to the ghosts
+  struct CorrectionAccess {
+    const int *npartner;
+    const tagint *const *partner;
+    const double *const *r0;
+    const double *const *weight;
+    double **modulus_factor;
+    double **point_factor;
+  };
+  CorrectionAccess correction_access()
+  {
+    return {npartner, partner, r0, weight, modulus_factor, point_factor};
+  }
+  void forward_columns(double **array, int ncolumns);
+  static constexpr int MAX_FORWARD_COLUMNS = 15;
 
  protected:
-  int quadrature_mode;
-  int gauss_points;    // per axis, for QUAD_GAUSS
-  int correction;      // 1: energy-equivalence, 2: isotropic surface correction
-  int first;           // 1 until the family has been built
-  bigint version;      // incremented whenever the family is (re)built or restored
+  PeriShpb::Quadrature quadrature;    // name "auto" until resolved
+  std::string correction_name_;
+  std::unique_ptr<PeriSurfaceCorrection> correction;
+  int first;    // 1 until the family has been built
+  bigint version;
   int maxpartner;
   int *npartner;
-  tagint **partner;    // partner tags; 0 marks a broken bond
-  double **r0;         // reference bond length
-  double **weight;     // quadrature weight of the partner's volume
+  tagint **partner;           // partner tags; 0 marks a broken bond
+  double **r0;                // reference bond length
+  double **weight;            // quadrature weight of the partner's volume
   double **modulus_factor;    // bond micro-modulus / bulk micro-modulus (surface correction)
   double **point_factor;      // per-point, per-axis energy factors g_x, g_y, g_z
-  double **fit_tensor;        // per-point 4th-order tensors forwarded during the isotropic fit
   double *family_volume, *intact_volume;    // sum of V_j w_ij over all / intact bonds
   double *nintact;                          // number of intact bonds
-  double *strain_rate, *gc;                 // per-point rate and G_c the pair style used
+  double *strain_rate, *gc;                 // per-point rate and G_c
   double **output;                          // per-atom output: damage, rate, G_c, intact bonds
   class NeighList *list;
+  // what pack_forward_comm sends
+  double **forward_array;
+  int forward_ncol;
+  bool forward_gc;
 
   void build_family();
-  void surface_correction(int *, int);
-  void isotropic_correction(int *, int);
   double family_radius() const;
   double cell_size(double) const;
-  const char *quadrature_name() const;
   void fill_output();
   void allocate_partners(int);
+  void set_quadrature(const std::string &name, const std::vector<double> &args);
+  void set_correction(const std::string &name);
 };
 
 }    // namespace LAMMPS_NS

@@ -3,21 +3,21 @@
 
    pair_style peri/pmb/rate: bond-based PMB peridynamics whose critical stretch
    follows from a strain-rate-dependent critical energy release rate (Eqs 3.2-3.7,
-   3.5, 4.1 of He et al.), with a compat mode that reproduces pair_style peri/pmb.
+   3.5, 4.1 of He et al.).
 ------------------------------------------------------------------------- */
 
 #include "pair_peri_pmb_rate.h"
 
 #include "fix_peri_dg.h"
 #include "peri_material.h"
+#include "peri_rate_source.h"
+#include "peri_restart_record.h"
 
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
-#include "input.h"
-#include "lattice.h"
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
@@ -25,7 +25,6 @@
 #include "potential_file_reader.h"
 #include "tokenizer.h"
 #include "update.h"
-#include "variable.h"
 
 #include <cfloat>
 #include <cmath>
@@ -33,24 +32,21 @@
 #include <stdexcept>
 
 using namespace LAMMPS_NS;
+using PeriShpb::BondTable;
+using PeriShpb::RestartRecord;
 
 namespace {
-enum { MODE_COMPAT, MODE_GLOBAL, MODE_LOCAL };
-// a bond whose computed stretch is below this is at rest up to round-off of r/r0 - 1 (peri/pmb
-// flushes |r - r0| < 2.2e-16 in length units instead; both only remove round-off)
-constexpr double STRETCH_ROUNDOFF = 1e-15;
 // the EMU short-range force acts inside 1.35 lattice spacings at most
-constexpr double COMPAT_CONTACT_FACTOR = 1.35;
+constexpr double DEFAULT_CONTACT_FACTOR = 1.35;
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 PairPeriPMBRate::PairPeriPMBRate(LAMMPS *_lmp) :
-    Pair(_lmp), compat(0), rate_mode(RATE_CONSTANT), rate_value(0.0), rate_var(nullptr),
-    rate_ivar(-1), rate_tau(0.0), thickness(0.0), contact_factor(COMPAT_CONTACT_FACTOR),
-    micro_modulus(nullptr), horizon(nullptr), s00(nullptr), alpha(nullptr), cut_contact(nullptr),
-    gc_law(nullptr), s0_sq_per_gc(nullptr), spacing_user(0.0), spacing(0.0), spacing_restart(0.0), current_rate(0.0), fix_dg(nullptr),
-    s0_new(nullptr), inst_rate(nullptr), nmax(0), nbroken_step(0), rates_ready(false)
+    Pair(_lmp), thickness(0.0), contact_factor(DEFAULT_CONTACT_FACTOR), spacing_user(0.0),
+    spacing(0.0), spacing_restart(0.0), contact_symmetric(false), compat_flag(0),
+    micro_modulus(nullptr), horizon(nullptr), cut_contact(nullptr), s0_sq_per_gc(nullptr),
+    fix_dg(nullptr), table_version(-1), table_nlocal(-1), nbroken_step(0), rates_ready(false)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -67,21 +63,14 @@ PairPeriPMBRate::PairPeriPMBRate(LAMMPS *_lmp) :
 
 PairPeriPMBRate::~PairPeriPMBRate()
 {
-  delete[] rate_var;
   delete[] pvector;
-  memory->destroy(s0_new);
-  memory->destroy(inst_rate);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
     memory->destroy(micro_modulus);
     memory->destroy(horizon);
-    memory->destroy(s00);
-    memory->destroy(alpha);
     memory->destroy(cut_contact);
     memory->destroy(s0_sq_per_gc);
-    for (int i = 0; i <= atom->ntypes; i++) delete[] gc_law[i];
-    delete[] gc_law;
   }
 }
 
@@ -95,105 +84,85 @@ void PairPeriPMBRate::allocate()
   memory->create(cutsq, n, n, "pair:cutsq");
   memory->create(micro_modulus, n, n, "pair:micro_modulus");
   memory->create(horizon, n, n, "pair:horizon");
-  memory->create(s00, n, n, "pair:s00");
-  memory->create(alpha, n, n, "pair:alpha");
   memory->create(cut_contact, n, n, "pair:cut_contact");
   memory->create(s0_sq_per_gc, n, n, "pair:s0_sq_per_gc");
-  gc_law = new PeriShpb::GcLaw *[n];
-  for (int i = 0; i < n; i++) {
-    gc_law[i] = new PeriShpb::GcLaw[n];
+  gc_law.assign((size_t) n * n, PeriShpb::GcLaw());
+  for (int i = 0; i < n; i++)
     for (int j = 0; j < n; j++) {
       setflag[i][j] = 0;
-      micro_modulus[i][j] = horizon[i][j] = s00[i][j] = alpha[i][j] = 0.0;
-      cut_contact[i][j] = s0_sq_per_gc[i][j] = 0.0;
+      micro_modulus[i][j] = horizon[i][j] = cut_contact[i][j] = s0_sq_per_gc[i][j] = 0.0;
     }
-  }
+}
+
+const PeriShpb::GcLaw &PairPeriPMBRate::law(int i, int j) const
+{
+  return gc_law[i * (atom->ntypes + 1) + j];
+}
+
+int PairPeriPMBRate::pairtype(int itype, int jtype) const
+{
+  return (itype - 1) * atom->ntypes + (jtype - 1);
 }
 
 /* ----------------------------------------------------------------------
-   pair_style peri/pmb/rate compat
    pair_style peri/pmb/rate [rate constant R | rate v_name | rate local TAU]
                             [thickness H] [contact F] [spacing S]
 ------------------------------------------------------------------------- */
 
 void PairPeriPMBRate::settings(int narg, char **arg)
 {
-  compat = 0;
-  rate_mode = RATE_CONSTANT;
-  rate_value = 0.0;
-  rate_tau = 0.0;
   thickness = 0.0;
-  contact_factor = COMPAT_CONTACT_FACTOR;
+  contact_factor = DEFAULT_CONTACT_FACTOR;
   spacing_user = 0.0;
-  delete[] rate_var;
-  rate_var = nullptr;
+  rate_source.reset();
 
   int iarg = 0;
-  if (narg > 0 && strcmp(arg[0], "compat") == 0) {
-    compat = 1;
-    if (narg > 1)
-      error->all(FLERR,
-                 "Pair style peri/pmb/rate compat takes no further arguments; its parameters "
-                 "go in pair_coeff as in peri/pmb: c delta s00 alpha");
-    return;
-  }
+  if (narg > 0 && strcmp(arg[0], "compat") == 0)
+    error->all(FLERR,
+               "Pair style peri/pmb/rate compat is now its own style: use 'pair_style "
+               "peri/pmb/rate/compat' (no arguments; pair_coeff I J c delta s00 alpha as in "
+               "peri/pmb)");
   while (iarg < narg) {
     if (strcmp(arg[iarg], "rate") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style peri/pmb/rate rate", error);
-      if (strcmp(arg[iarg + 1], "constant") == 0) {
-        if (iarg + 3 > narg)
-          utils::missing_cmd_args(FLERR, "pair_style peri/pmb/rate rate constant", error);
-        rate_mode = RATE_CONSTANT;
-        rate_value = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-        iarg += 3;
-      } else if (strcmp(arg[iarg + 1], "local") == 0) {
-        if (iarg + 3 > narg)
-          utils::missing_cmd_args(FLERR, "pair_style peri/pmb/rate rate local (smoothing time)",
-                                  error);
-        rate_mode = RATE_LOCAL;
-        rate_tau = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-        if (rate_tau < 0.0)
-          error->all(FLERR, "Pair style peri/pmb/rate: rate local smoothing time must be >= 0");
-        iarg += 3;
-      } else if (utils::strmatch(arg[iarg + 1], "^v_")) {
-        rate_mode = RATE_VARIABLE;
-        rate_var = utils::strdup(arg[iarg + 1] + 2);
-        iarg += 2;
-      } else {
-        error->all(FLERR,
-                   "Pair style peri/pmb/rate: unknown rate '{}': use 'rate constant R', "
-                   "'rate v_name' or 'rate local TAU'",
-                   arg[iarg + 1]);
-      }
+      std::vector<std::string> words(arg + iarg + 1, arg + narg);
+      int used = 0;
+      rate_source = PeriRateSource::create(lmp, words, used);
+      iarg += 1 + used;
     } else if (strcmp(arg[iarg], "thickness") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style peri/pmb/rate thickness", error);
+      if (iarg + 2 > narg)
+        utils::missing_cmd_args(FLERR, "pair_style peri/pmb/rate thickness", error);
       thickness = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (thickness <= 0.0) error->all(FLERR, "Pair style peri/pmb/rate: thickness must be > 0");
       iarg += 2;
     } else if (strcmp(arg[iarg], "contact") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style peri/pmb/rate contact", error);
+      if (iarg + 2 > narg)
+        utils::missing_cmd_args(FLERR, "pair_style peri/pmb/rate contact", error);
       contact_factor = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (contact_factor < 0.0)
         error->all(FLERR, "Pair style peri/pmb/rate: contact factor must be >= 0 (0 = off)");
       iarg += 2;
     } else if (strcmp(arg[iarg], "spacing") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style peri/pmb/rate spacing", error);
+      if (iarg + 2 > narg)
+        utils::missing_cmd_args(FLERR, "pair_style peri/pmb/rate spacing", error);
       spacing_user = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (spacing_user <= 0.0) error->all(FLERR, "Pair style peri/pmb/rate: spacing must be > 0");
       iarg += 2;
     } else {
       error->all(FLERR,
-                 "Unknown pair_style peri/pmb/rate keyword '{}' (known: compat, rate, thickness, "
+                 "Unknown pair_style peri/pmb/rate keyword '{}' (known: rate, thickness, "
                  "contact, spacing)",
                  arg[iarg]);
     }
   }
+  if (!rate_source) {
+    std::vector<std::string> words = {"constant", "0"};
+    int used = 0;
+    rate_source = PeriRateSource::create(lmp, words, used);
+  }
 }
 
 /* ----------------------------------------------------------------------
-   compat:  pair_coeff I J c delta s00 alpha
-   rate:    pair_coeff I J [material FILE NAME] [youngs E | c C] horizon DELTA
-                           [gc constant G | gc linear a b | gc power b rate0 n]
+   pair_coeff I J [material FILE NAME] [youngs E | c C] horizon DELTA [gc LAW COEFFS]
 ------------------------------------------------------------------------- */
 
 void PairPeriPMBRate::coeff(int narg, char **arg)
@@ -205,112 +174,99 @@ void PairPeriPMBRate::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
-  double c_one = 0.0, youngs = 0.0, delta = 0.0, s00_one = 0.0, alpha_one = 0.0;
+  double c_one = 0.0, youngs = 0.0, delta = 0.0;
   PeriShpb::GcLaw law;
-  bool have_law = false;
 
-  if (compat) {
-    if (narg != 6)
-      error->all(FLERR,
-                 "Pair_coeff for peri/pmb/rate compat takes exactly: I J c delta s00 alpha "
-                 "(got {} arguments)",
-                 narg);
-    c_one = utils::numeric(FLERR, arg[2], false, lmp);
-    delta = utils::numeric(FLERR, arg[3], false, lmp);
-    s00_one = utils::numeric(FLERR, arg[4], false, lmp);
-    alpha_one = utils::numeric(FLERR, arg[5], false, lmp);
-    if (c_one <= 0.0) error->all(FLERR, "Pair_coeff peri/pmb/rate compat: c must be > 0");
-    if (delta <= 0.0) error->all(FLERR, "Pair_coeff peri/pmb/rate compat: delta must be > 0");
-    if (s00_one <= 0.0) error->all(FLERR, "Pair_coeff peri/pmb/rate compat: s00 must be > 0");
-  } else {
-    int iarg = 2;
-    if (iarg >= narg)
-      error->all(FLERR,
-                 "Pair_coeff peri/pmb/rate needs keywords: [material FILE NAME] "
-                 "[youngs E | c C] horizon DELTA [gc LAW ...]");
-    while (iarg < narg) {
-      const std::string key = arg[iarg];
-      if (key == "material") {
-        if (iarg + 3 > narg)
-          utils::missing_cmd_args(FLERR, "pair_coeff peri/pmb/rate material FILE NAME", error);
-        const std::string file = arg[iarg + 1], name = arg[iarg + 2];
-        bool found = false;
-        if (comm->me == 0) {
-          PotentialFileReader reader(lmp, file, "peri/pmb/rate material");
-          char *line;
-          while ((line = reader.next_line())) {
-            std::vector<std::string> words = Tokenizer(line).as_vector();
-            if (words.empty() || words[0] != name) continue;
-            try {
-              PeriShpb::PeriMaterial mat = PeriShpb::parse_material(words);
-              youngs = mat.youngs;
-              law = mat.gc_law;
-              have_law = true;
-              found = true;
-            } catch (std::invalid_argument &e) {
-              error->one(FLERR, "Material file {}: {}", file, e.what());
-            }
-            break;
+  int iarg = 2;
+  if (iarg >= narg)
+    error->all(FLERR,
+               "Pair_coeff peri/pmb/rate needs keywords: [material FILE NAME] "
+               "[youngs E | c C] horizon DELTA [gc LAW ...]");
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (key == "material") {
+      if (iarg + 3 > narg)
+        utils::missing_cmd_args(FLERR, "pair_coeff peri/pmb/rate material FILE NAME", error);
+      const std::string file = arg[iarg + 1], name = arg[iarg + 2];
+      std::string law_name;
+      std::vector<double> numbers;    // youngs, then the law's coefficients
+      if (comm->me == 0) {
+        PotentialFileReader reader(lmp, file, "peri/pmb/rate material");
+        char *line;
+        while ((line = reader.next_line())) {
+          std::vector<std::string> words = Tokenizer(line).as_vector();
+          if (words.empty() || words[0] != name) continue;
+          try {
+            const PeriShpb::PeriMaterial mat = PeriShpb::parse_material(words);
+            law_name = mat.gc_law.name();
+            numbers.push_back(mat.youngs);
+            for (double v : mat.gc_law.coefficients()) numbers.push_back(v);
+          } catch (std::invalid_argument &e) {
+            error->one(FLERR, "Material file {}: {}", file, e.what());
           }
+          break;
         }
-        int flag = found ? 1 : 0;
-        MPI_Bcast(&flag, 1, MPI_INT, 0, world);
-        if (!flag) error->all(FLERR, "Material '{}' not found in file {}", name, file);
-        std::vector<double> packed = law.pack();
-        packed.push_back(youngs);
-        MPI_Bcast(packed.data(), (int) packed.size(), MPI_DOUBLE, 0, world);
-        // every rank holds the material now, not only the one that read the file
-        law = PeriShpb::GcLaw::unpack(packed.data());
-        youngs = packed.back();
-        c_one = 0.0;
-        have_law = true;
-        iarg += 3;
-      } else if (key == "youngs" || key == "c" || key == "horizon") {
-        if (iarg + 2 > narg)
-          utils::missing_cmd_args(FLERR, "pair_coeff peri/pmb/rate " + key, error);
-        const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-        if (value <= 0.0)
-          error->all(FLERR, "Pair_coeff peri/pmb/rate: {} must be > 0, got {}", key, value);
-        if (key == "youngs") youngs = value, c_one = 0.0;
-        if (key == "c") c_one = value, youngs = 0.0;
-        if (key == "horizon") delta = value;
-        iarg += 2;
-      } else if (key == "gc") {
-        if (iarg + 2 > narg)
-          utils::missing_cmd_args(FLERR, "pair_coeff peri/pmb/rate gc LAW ...", error);
-        const int nwords = PeriShpb::GcLaw::nwords(arg[iarg + 1]);
-        std::vector<std::string> words;
-        const int last = (nwords < 0) ? iarg + 2 : MIN(narg, iarg + 1 + nwords);
-        for (int k = iarg + 1; k < last; k++) words.emplace_back(arg[k]);
-        try {
-          law = PeriShpb::GcLaw::parse(words);
-        } catch (std::invalid_argument &e) {
-          error->all(FLERR, "Pair_coeff peri/pmb/rate: {}", e.what());
-        }
-        have_law = true;
-        iarg = last;
-      } else {
-        error->all(FLERR,
-                   "Unknown pair_coeff peri/pmb/rate keyword '{}' (known: material, youngs, c, "
-                   "horizon, gc)",
-                   key);
       }
+      // every rank holds the material, not only the one that read the file
+      int len = (int) law_name.size(), count = (int) numbers.size();
+      MPI_Bcast(&len, 1, MPI_INT, 0, world);
+      if (len == 0) error->all(FLERR, "Material '{}' not found in file {}", name, file);
+      MPI_Bcast(&count, 1, MPI_INT, 0, world);
+      law_name.resize(len);
+      numbers.resize(count);
+      MPI_Bcast(&law_name[0], len, MPI_CHAR, 0, world);
+      MPI_Bcast(numbers.data(), count, MPI_DOUBLE, 0, world);
+      youngs = numbers[0];
+      try {
+        law = PeriShpb::GcLaw::create(law_name,
+                                      std::vector<double>(numbers.begin() + 1, numbers.end()));
+      } catch (std::invalid_argument &e) {
+        error->all(FLERR, "Material file {}: {}", file, e.what());
+      }
+      c_one = 0.0;
+      iarg += 3;
+    } else if (key == "youngs" || key == "c" || key == "horizon") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff peri/pmb/rate " + key, error);
+      const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (value <= 0.0)
+        error->all(FLERR, "Pair_coeff peri/pmb/rate: {} must be > 0, got {}", key, value);
+      if (key == "youngs") youngs = value, c_one = 0.0;
+      if (key == "c") c_one = value, youngs = 0.0;
+      if (key == "horizon") delta = value;
+      iarg += 2;
+    } else if (key == "gc") {
+      if (iarg + 2 > narg)
+        utils::missing_cmd_args(FLERR, "pair_coeff peri/pmb/rate gc LAW ...", error);
+      const int nwords = PeriShpb::GcLaw::nwords(arg[iarg + 1]);
+      const int last = (nwords < 0) ? iarg + 2 : MIN(narg, iarg + 1 + nwords);
+      std::vector<std::string> words(arg + iarg + 1, arg + last);
+      try {
+        law = PeriShpb::GcLaw::parse(words);
+      } catch (std::invalid_argument &e) {
+        error->all(FLERR, "Pair_coeff peri/pmb/rate: {}", e.what());
+      }
+      iarg = last;
+    } else {
+      error->all(FLERR,
+                 "Unknown pair_coeff peri/pmb/rate keyword '{}' (known: material, youngs, c, "
+                 "horizon, gc)",
+                 key);
     }
-    if (delta <= 0.0) error->all(FLERR, "Pair_coeff peri/pmb/rate needs 'horizon DELTA' (> 0)");
-    if (youngs <= 0.0 && c_one <= 0.0)
-      error->all(FLERR, "Pair_coeff peri/pmb/rate needs 'youngs E', 'c C' or a material file");
-    if (!have_law)
-      error->all(FLERR, "Pair_coeff peri/pmb/rate needs a G_c law ('gc ...' or a material file)");
-    if (youngs > 0.0) {
-      if (domain->dimension == 3)
-        c_one = PeriShpb::micro_modulus_3d(youngs, delta);
-      else {
-        if (thickness <= 0.0)
-          error->all(FLERR,
-                     "Pair style peri/pmb/rate in 2d needs 'thickness H' in pair_style (and "
-                     "volumes set as area*H)");
-        c_one = PeriShpb::micro_modulus_2d(youngs, delta, thickness);
-      }
+  }
+  if (delta <= 0.0) error->all(FLERR, "Pair_coeff peri/pmb/rate needs 'horizon DELTA' (> 0)");
+  if (youngs <= 0.0 && c_one <= 0.0)
+    error->all(FLERR, "Pair_coeff peri/pmb/rate needs 'youngs E', 'c C' or a material file");
+  if (!law.defined())
+    error->all(FLERR, "Pair_coeff peri/pmb/rate needs a G_c law ('gc ...' or a material file)");
+  if (youngs > 0.0) {
+    if (domain->dimension == 3)
+      c_one = PeriShpb::micro_modulus_3d(youngs, delta);
+    else {
+      if (thickness <= 0.0)
+        error->all(FLERR,
+                   "Pair style peri/pmb/rate in 2d needs 'thickness H' in pair_style (and "
+                   "volumes set as area*H)");
+      c_one = PeriShpb::micro_modulus_2d(youngs, delta, thickness);
     }
   }
 
@@ -319,9 +275,7 @@ void PairPeriPMBRate::coeff(int narg, char **arg)
     for (int j = MAX(jlo, i); j <= jhi; j++) {
       micro_modulus[i][j] = c_one;
       horizon[i][j] = delta;
-      s00[i][j] = s00_one;
-      alpha[i][j] = alpha_one;
-      gc_law[i][j] = law;
+      gc_law[i * (atom->ntypes + 1) + j] = law;
       setflag[i][j] = 1;
       count++;
     }
@@ -329,15 +283,18 @@ void PairPeriPMBRate::coeff(int narg, char **arg)
   if (count == 0) error->all(FLERR, "Incorrect type range for pair_coeff peri/pmb/rate");
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   set-up shared with peri/pmb/rate/compat
+------------------------------------------------------------------------- */
 
-void PairPeriPMBRate::init_style()
+void PairPeriPMBRate::init_common(const char *quadrature)
 {
+  const std::string style = force->pair_style;
   if (!atom->peri_flag)
-    error->all(FLERR,
-               "Pair style peri/pmb/rate requires atom_style peri (per-atom volume and density)");
+    error->all(FLERR, "Pair style {} requires atom_style peri (per-atom volume and density)",
+               style);
   if (atom->map_style == Atom::MAP_NONE)
-    error->all(FLERR, "Pair style peri/pmb/rate requires an atom map: add 'atom_modify map array'");
+    error->all(FLERR, "Pair style {} requires an atom map: add 'atom_modify map array'", style);
 
   // a zero or negative volume or density would make forces or accelerations meaningless
   int bad = 0;
@@ -347,8 +304,9 @@ void PairPeriPMBRate::init_style()
   MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
   if (anybad)
     error->all(FLERR,
-               "Pair style peri/pmb/rate: some particles have no volume or density; use "
-               "'set group all volume V' and 'set group all density RHO'");
+               "Pair style {}: some particles have no volume or density; use "
+               "'set group all volume V' and 'set group all density RHO'",
+               style);
 
   // atom_style peri gives every particle a volume of 1 until 'set volume' says otherwise; a
   // particle bigger than the horizon means the volumes were never set for this length unit
@@ -356,75 +314,51 @@ void PairPeriPMBRate::init_style()
   for (int i = 0; i < atom->nlocal; i++) vsum += atom->vfrac[i];
   MPI_Allreduce(&vsum, &vall, 1, MPI_DOUBLE, MPI_SUM, world);
   const double vmean = atom->natoms ? vall / atom->natoms : 0.0;
-  double delta_min = DBL_MAX;
+  double delta_min = DBL_MAX, delta_max = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++)
-      if (setflag[i][j]) delta_min = MIN(delta_min, horizon[i][j]);
-  const double size_from_volume = (domain->dimension == 3)
-      ? cbrt(vmean)
-      : sqrt(vmean / (thickness > 0.0 ? thickness : 1.0));
+      if (setflag[i][j]) {
+        delta_min = MIN(delta_min, horizon[i][j]);
+        delta_max = MAX(delta_max, horizon[i][j]);
+      }
+  const double size_from_volume =
+      (domain->dimension == 3) ? cbrt(vmean) : sqrt(vmean / (thickness > 0.0 ? thickness : 1.0));
   if (size_from_volume > delta_min)
     error->all(FLERR,
-               "Pair style peri/pmb/rate: particle volumes (mean {:.4g}, size {:.4g}) are larger "
-               "than the horizon {:.4g}; set them with 'set group all volume V'",
-               vmean, size_from_volume, delta_min);
-
-  if (compat) {
-    // peri/pmb takes its lattice constant from the lattice command; after read_restart,
-    // where no lattice is defined, the one stored in the restart file is used
-    const bool no_lattice = !domain->lattice || domain->lattice->style == Lattice::NONE;
-    if (no_lattice && spacing_restart > 0.0) {
-      spacing = spacing_restart;
-    } else {
-      if (no_lattice || domain->lattice->xlattice != domain->lattice->ylattice ||
-          domain->lattice->xlattice != domain->lattice->zlattice)
-        error->all(FLERR,
-                   "Pair style peri/pmb/rate compat requires a cubic lattice (lattice command), "
-                   "as peri/pmb does");
-      spacing = domain->lattice->xlattice;
-    }
-  } else {
-    if (domain->dimension == 2 && thickness <= 0.0)
-      error->all(FLERR, "Pair style peri/pmb/rate in 2d needs 'thickness H' in pair_style");
-    spacing = (spacing_user > 0.0) ? spacing_user : size_from_volume;
-  }
-
-  if (rate_mode == RATE_VARIABLE) {
-    rate_ivar = input->variable->find(rate_var);
-    if (rate_ivar < 0)
-      error->all(FLERR, "Variable '{}' for pair_style peri/pmb/rate rate does not exist", rate_var);
-    if (!input->variable->equalstyle(rate_ivar))
-      error->all(FLERR, "Variable '{}' for pair_style peri/pmb/rate rate must be equal-style",
-                 rate_var);
-  }
+               "Pair style {}: particle volumes (mean {:.4g}, size {:.4g}) are larger than the "
+               "horizon {:.4g}; set them with 'set group all volume V'",
+               style, vmean, size_from_volume, delta_min);
+  if (spacing <= 0.0) spacing = size_from_volume;
 
   // the bond family lives in fix peri/dg: use the user's, or make one
   auto fixes = modify->get_fix_by_style("^peri/dg$");
   if (fixes.size() > 1) error->all(FLERR, "Only one fix peri/dg may be defined");
   if (fixes.empty()) {
-    fix_dg = dynamic_cast<FixPeriDG *>(modify->add_fix(
-        std::string("PERI_DG all peri/dg quadrature ") + (compat ? "lammps" : "none")));
+    fix_dg = dynamic_cast<FixPeriDG *>(
+        modify->add_fix(std::string("PERI_DG all peri/dg quadrature ") + quadrature));
   } else {
     fix_dg = dynamic_cast<FixPeriDG *>(fixes.front());
-    fix_dg->resolve_quadrature(compat ? FixPeriDG::QUAD_LAMMPS : FixPeriDG::QUAD_NONE);
-    if (compat && fix_dg->quadrature() != FixPeriDG::QUAD_LAMMPS)
-      error->all(FLERR,
-                 "Pair style peri/pmb/rate compat needs fix peri/dg with 'quadrature lammps' "
-                 "(the volume scaling of peri/pmb)");
+    fix_dg->resolve_quadrature(quadrature);
   }
   if (fix_dg->igroup != 0) error->all(FLERR, "Fix peri/dg must be defined for group all");
 
   neighbor->add_request(this);
 
   // the contact list is short, but bond partners up to the horizon must exist as ghosts
-  double delta_max = 0.0;
-  for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++)
-      if (setflag[i][j]) delta_max = MAX(delta_max, horizon[i][j]);
   comm->cutghostuser = MAX(comm->cutghostuser, delta_max + neighbor->skin);
+  table_version = -1;
+}
 
-  comm_forward = (rate_mode == RATE_LOCAL) ? 4 : 0;
-  cache.family_version = -1;
+/* ---------------------------------------------------------------------- */
+
+void PairPeriPMBRate::init_style()
+{
+  if (domain->dimension == 2 && thickness <= 0.0)
+    error->all(FLERR, "Pair style peri/pmb/rate in 2d needs 'thickness H' in pair_style");
+  spacing = spacing_user;    // 0: init_common takes it from the volumes
+  init_common("none");
+  rate_source->init();
+  comm_forward = rate_source->local() ? 3 : 0;
   rates_ready = false;
 }
 
@@ -437,136 +371,146 @@ double PairPeriPMBRate::init_one(int i, int j)
 
   micro_modulus[j][i] = micro_modulus[i][j];
   horizon[j][i] = horizon[i][j];
-  s00[j][i] = s00[i][j];
-  alpha[j][i] = alpha[i][j];
-  gc_law[j][i] = gc_law[i][j];
-
-  if (!compat) {
-    s0_sq_per_gc[i][j] = PeriShpb::critical_stretch_sq_per_gc(domain->dimension, micro_modulus[i][j],
-                                                              horizon[i][j], thickness);
-    s0_sq_per_gc[j][i] = s0_sq_per_gc[i][j];
-  }
-  const double factor = compat ? COMPAT_CONTACT_FACTOR : contact_factor;
-  cut_contact[i][j] = cut_contact[j][i] = factor * spacing;
+  gc_law[j * (atom->ntypes + 1) + i] = law(i, j);
+  s0_sq_per_gc[i][j] = s0_sq_per_gc[j][i] = PeriShpb::critical_stretch_sq_per_gc(
+      domain->dimension, micro_modulus[i][j], horizon[i][j], thickness);
+  cut_contact[i][j] = cut_contact[j][i] = contact_factor * spacing;
 
   if (comm->me == 0) {
-    if (compat)
-      utils::logmesg(lmp, "peri/pmb/rate compat types {} {}: c = {:.8g} delta = {:.8g} s00 = {:.8g} "
-                     "alpha = {:.8g}\n", i, j, micro_modulus[i][j], horizon[i][j], s00[i][j],
-                     alpha[i][j]);
-    else {
-      const double rate = (rate_mode == RATE_CONSTANT) ? rate_value : 0.0;
-      const double gc = gc_law[i][j](rate);
-      utils::logmesg(lmp,
-                     "peri/pmb/rate types {} {}: c = {:.8g} delta = {:.8g} {} -> at rate {:.8g}: "
-                     "G_c = {:.8g} s0 = {:.8g}; contact distance <= {:.8g}\n",
-                     i, j, micro_modulus[i][j], horizon[i][j], gc_law[i][j].describe(), rate, gc,
-                     sqrt(s0_sq_per_gc[i][j] * gc), cut_contact[i][j]);
-    }
+    const double rate = rate_source->initial_rate();
+    const double gc = law(i, j)(rate);
+    utils::logmesg(lmp,
+                   "peri/pmb/rate types {} {}: c = {:.8g} delta = {:.8g} {} -> at rate {:.8g}: "
+                   "G_c = {:.8g} s0 = {:.8g}; contact distance <= {:.8g}\n",
+                   i, j, micro_modulus[i][j], horizon[i][j], law(i, j).describe(), rate, gc,
+                   sqrt(s0_sq_per_gc[i][j] * gc), cut_contact[i][j]);
   }
   return cut_contact[i][j];
 }
 
 /* ----------------------------------------------------------------------
-   resolve every intact bond to local indices once per neighbor list build
+   the bond table: rebuilt after a neighbor list build unless the local atoms are the same
+   ones in the same order (then only the positions moved, and the table still holds)
 ------------------------------------------------------------------------- */
 
-void PairPeriPMBRate::rebuild_cache()
+void PairPeriPMBRate::update_table()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  bool rebuild = table_version != fix_dg->family_version() || table_nlocal != atom->nlocal ||
+      (int) table_tags.size() != nall;
+  if (!rebuild && neighbor->ago == 0) {
+    // a periodic ghost could be another image of the same atom: always rebuild then
+    if (domain->xperiodic || domain->yperiodic || domain->zperiodic) rebuild = true;
+    const tagint *tag = atom->tag;
+    for (int i = 0; i < nall && !rebuild; i++)
+      if (tag[i] != table_tags[i]) rebuild = true;
+  }
+  if (rebuild) build_table();
+}
+
+void PairPeriPMBRate::build_table()
 {
   const int nlocal = atom->nlocal;
-  const int ntypes = atom->ntypes;
-  tagint *tag = atom->tag;
-  int *type = atom->type;
-  double *vfrac = atom->vfrac;
-  int *npartner = fix_dg->npartner;
-  tagint **partner = fix_dg->partner;
-  double **r0 = fix_dg->r0;
-  double **weight = fix_dg->weight;
-  double **modulus_factor = fix_dg->modulus_factor;
+  const int nall = nlocal + atom->nghost;
+  const tagint *tag = atom->tag;
+  const int *type = atom->type;
+  const double *vfrac = atom->vfrac;
+  const FixPeriDG::FamilyView fam = fix_dg->family();
 
-  if (fix_dg->maxpartner >= BROKEN)
-    error->all(FLERR, "Pair style peri/pmb/rate supports fewer than {} partners per particle",
-               (int) BROKEN);
-  if (ntypes * ntypes > 0xFFFF)
-    error->all(FLERR, "Pair style peri/pmb/rate supports at most 255 atom types");
-
-  BondCache &c = cache;
-  c.start.assign(nlocal + 1, 0);
-  c.bonds.clear();
-  std::vector<float> crit;
-  bool corrected = false;
+  // the intact bonds of the family, partners resolved to local indices
+  std::vector<int> start(nlocal + 1, 0), partner, ptype;
+  std::vector<double> r0, weight, factor;
+  bool any_factor = false;
   for (int i = 0; i < nlocal; i++) {
-    c.start[i] = (int) c.bonds.size();
-    for (int jj = 0; jj < npartner[i]; jj++) {
-      if (partner[i][jj] == 0) continue;
-      int j = atom->map(partner[i][jj]);
+    start[i] = (int) partner.size();
+    for (int jj = 0; jj < fam.npartner[i]; jj++) {
+      if (fam.partner[i][jj] == 0) continue;
+      int j = atom->map(fam.partner[i][jj]);
       if (j < 0) {
         // partner no longer within the ghost cutoff without having broken: break it now
-        fix_dg->break_bond(i, jj, vfrac[i] * weight[i][jj]);
+        fix_dg->break_bond(i, jj, vfrac[i]);
         continue;
       }
       j = domain->closest_image(i, j);
-      if (j < nlocal && tag[j] < tag[i]) continue;    // visited from j's side
-      BondRecord rec;
-      rec.j = j;
-      rec.slot = (unsigned short) jj;
-      rec.pairtype = (unsigned short) ((type[i] - 1) * ntypes + (type[j] - 1));
-      rec.inv_r0 = 1.0 / r0[i][jj];
-      // the family is symmetric and so are its weight and micro-modulus factor on a uniform
-      // lattice (cells of equal size; the ellipsoidal factor is symmetric in i and j)
-      rec.weight = weight[i][jj] * modulus_factor[i][jj];
-      c.bonds.push_back(rec);
-      crit.push_back((float) (1.0 / sqrt(modulus_factor[i][jj])));
-      if (modulus_factor[i][jj] != 1.0) corrected = true;
+      partner.push_back(j);
+      r0.push_back(fam.r0[i][jj]);
+      ptype.push_back(pairtype(type[i], type[j]));
+      weight.push_back(fam.weight[i][jj]);
+      factor.push_back(fam.modulus_factor[i][jj]);
+      if (fam.modulus_factor[i][jj] != 1.0) any_factor = true;
     }
   }
-  c.start[nlocal] = (int) c.bonds.size();
-  int any = corrected ? 1 : 0, anyall;
-  MPI_Allreduce(&any, &anyall, 1, MPI_INT, MPI_MAX, world);
-  if (anyall) c.crit_scale.swap(crit);
-  else c.crit_scale.clear();
-  c.nlocal = nlocal;
-  c.family_version = fix_dg->family_version();
+  start[nlocal] = (int) partner.size();
 
-  // per type-pair tables for the hot loop
-  tp_c.assign(ntypes * ntypes, 0.0);
-  tp_s0.assign(ntypes * ntypes, 0.0);
-  tp_s0_sq_per_gc.assign(ntypes * ntypes, 0.0);
-  tp_law.assign(ntypes * ntypes, PeriShpb::GcLaw());
-  tp_s00.assign(ntypes * ntypes, 0.0);
-  tp_alpha.assign(ntypes * ntypes, 0.0);
-  for (int it = 1; it <= ntypes; it++)
-    for (int jt = 1; jt <= ntypes; jt++) {
-      const int tp = (it - 1) * ntypes + (jt - 1);
-      tp_c[tp] = micro_modulus[it][jt];
-      tp_s0_sq_per_gc[tp] = s0_sq_per_gc[it][jt];
-      tp_law[tp] = gc_law[it][jt];
-      tp_s00[tp] = s00[it][jt];
-      tp_alpha[tp] = alpha[it][jt];
-    }
+  PeriShpb::BondTableInput in;
+  in.nown = nlocal;
+  in.nall = nall;
+  in.x = atom->x[0];
+  in.spacing = spacing;
+  in.start = start.data();
+  in.partner = partner.data();
+  in.r0 = r0.data();
+  in.pairtype = ptype.data();
+  in.weight = weight.data();
+  in.factor = any_factor ? factor.data() : nullptr;
+  try {
+    table.build(in);
+  } catch (std::invalid_argument &e) {
+    error->one(FLERR, "Pair style {}: {}", force->pair_style, e.what());
+  }
+
+  const size_t n = (size_t) table.nslot() + BondTable::WIDTH;
+  for (auto *v : {&slot_x, &slot_y, &slot_z, &slot_vol, &slot_fx, &slot_fy, &slot_fz})
+    v->assign(n, 0.0);
+  const std::vector<int> &atom_of = table.slot_atom();
+  for (int p = 0; p < table.nslot(); p++) slot_vol[p] = vfrac[atom_of[p]];
+  set_class_coefficients();
+
+  table_tags.assign(tag, tag + nall);
+  table_nlocal = nlocal;
+  table_version = fix_dg->family_version();
 }
 
-const PeriShpb::GcLaw &PairPeriPMBRate::point_law(int itype) const
+// c w of each weight class
+void PairPeriPMBRate::set_class_coefficients()
 {
-  return tp_law[(itype - 1) * (atom->ntypes + 1)];
+  const int ntypes = atom->ntypes;
+  const auto &classes = table.classes();
+  class_cw.resize(classes.size());
+  class_s0.resize(classes.size());
+  class_half_k.resize(classes.size());
+  for (size_t k = 0; k < classes.size(); k++) {
+    const int it = classes[k].pairtype / ntypes + 1, jt = classes[k].pairtype % ntypes + 1;
+    class_cw[k] = micro_modulus[it][jt] * classes[k].weight;
+    class_half_k[k] = 0.5 * s0_sq_per_gc[it][jt];
+  }
 }
 
-/* ----------------------------------------------------------------------
-   critical stretch of the global-rate modes, re-evaluated every step
-------------------------------------------------------------------------- */
-
-void PairPeriPMBRate::update_global_criterion()
+void PairPeriPMBRate::fill_slots()
 {
-  if (rate_mode == RATE_VARIABLE) current_rate = input->variable->compute_equal(rate_ivar);
-  else current_rate = rate_value;
-  for (size_t tp = 0; tp < tp_s0.size(); tp++)
-    tp_s0[tp] = sqrt(tp_s0_sq_per_gc[tp] * tp_law[tp](current_rate));
+  const auto *x = (const double(*)[3]) atom->x[0];
+  const std::vector<int> &atom_of = table.slot_atom();
+  const int n = table.nslot();
+  for (int p = 0; p < n; p++) {
+    const int i = atom_of[p];
+    slot_x[p] = x[i][0];
+    slot_y[p] = x[i][1];
+    slot_z[p] = x[i][2];
+  }
+  std::fill(slot_fx.begin(), slot_fx.end(), 0.0);
+  std::fill(slot_fy.begin(), slot_fy.end(), 0.0);
+  std::fill(slot_fz.begin(), slot_fz.end(), 0.0);
+}
 
-  const int nlocal = atom->nlocal;
-  int *type = atom->type;
-  for (int i = 0; i < nlocal; i++) {
-    fix_dg->strain_rate[i] = current_rate;
-    fix_dg->gc[i] = point_law(type[i])(current_rate);
+void PairPeriPMBRate::add_bond_forces()
+{
+  auto *f = (double(*)[3]) atom->f[0];
+  const std::vector<int> &atom_of = table.slot_atom();
+  for (int p = 0; p < table.nown(); p++) {
+    const int i = atom_of[p];
+    f[i][0] += slot_fx[p];
+    f[i][1] += slot_fy[p];
+    f[i][2] += slot_fz[p];
   }
 }
 
@@ -577,53 +521,177 @@ void PairPeriPMBRate::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
   nbroken_step = 0;
 
-  if (atom->nmax > nmax) {
-    nmax = atom->nmax;
-    memory->destroy(s0_new);
-    memory->destroy(inst_rate);
-    memory->create(s0_new, nmax, "pair:s0_new");
-    memory->create(inst_rate, nmax, "pair:inst_rate");
+  if (evflag) {
+    if (contact_symmetric)
+      compute_contact<1, 1>();
+    else
+      compute_contact<1, 0>();
+  } else {
+    if (contact_symmetric)
+      compute_contact<0, 1>();
+    else
+      compute_contact<0, 0>();
   }
 
-  if (evflag) compute_contact<1>();
-  else compute_contact<0>();
-
   if (fix_dg->family_built()) {
-    if (neighbor->ago == 0 || cache.family_version != fix_dg->family_version() ||
-        cache.nlocal != atom->nlocal)
-      rebuild_cache();
-
-    if (compat) {
-      if (evflag) compute_bonds<1, MODE_COMPAT>();
-      else compute_bonds<0, MODE_COMPAT>();
-    } else if (rate_mode == RATE_LOCAL) {
-      if (!rates_ready) {
-        // G_c of the stored rates (0 at the start, restored ones after read_restart)
-        for (int i = 0; i < atom->nlocal; i++)
-          fix_dg->gc[i] = point_law(atom->type[i])(fix_dg->strain_rate[i]);
-        rates_ready = true;
-      }
-      // ghost velocities (stretch rates) and ghost G_c (bond criterion) of this step
-      comm->forward_comm(this);
-      if (evflag) compute_bonds<1, MODE_LOCAL>();
-      else compute_bonds<0, MODE_LOCAL>();
-      update_local_rates();
-    } else {
-      update_global_criterion();
-      if (evflag) compute_bonds<1, MODE_GLOBAL>();
-      else compute_bonds<0, MODE_GLOBAL>();
-    }
+    update_table();
+    fill_slots();
+    broken.clear();
+    bond_pass();
+    if (evflag) bond_energies();
+    break_bonds();
+    add_bond_forces();
   }
   pvector[0] = (double) nbroken_step;
 }
 
 /* ----------------------------------------------------------------------
-   short-range contact: repulsion between any two particles closer than
-   d = min(0.9 |x0_i - x0_j|, factor * spacing), bonded or not
+   the bond pass of the rate modes: forces, and the bonds whose stretch exceeds the critical
+   stretch of G_c at the global rate, or at the local rates of their two ends
 ------------------------------------------------------------------------- */
 
-template <int EVFLAG> void PairPeriPMBRate::compute_contact()
+void PairPeriPMBRate::bond_pass()
 {
+  PeriShpb::BondSlots s{slot_x.data(),  slot_y.data(),  slot_z.data(), slot_vol.data(),
+                        slot_fx.data(), slot_fy.data(), slot_fz.data()};
+  if (!rate_source->local()) {
+    update_global_criterion();
+    PeriShpb::GlobalCriterion crit;
+    crit.s0 = class_s0.data();
+    if (table.corrected())
+      PeriShpb::bond_loop<true>(table, s, class_cw.data(), crit, broken);
+    else
+      PeriShpb::bond_loop<false>(table, s, class_cw.data(), crit, broken);
+    return;
+  }
+
+  const int nlocal = atom->nlocal;
+  const int *type = atom->type;
+  if (!rates_ready) {
+    // G_c of the stored rates (0 at the start, restored ones after read_restart)
+    for (int i = 0; i < nlocal; i++)
+      fix_dg->set_point(i, fix_dg->point_rate()[i], law(type[i], type[i])(fix_dg->point_rate()[i]));
+    rates_ready = true;
+  }
+  // ghost velocities (stretch rates) and ghost G_c (bond criterion) of this step
+  comm->forward_comm(this);
+  fix_dg->forward_point_gc();
+  const auto *v = (const double(*)[3]) atom->v[0];
+  const double *gc = fix_dg->point_gc();
+  const size_t n = slot_x.size();
+  for (auto *a : {&slot_vx, &slot_vy, &slot_vz, &slot_gc, &slot_rate}) a->assign(n, 0.0);
+  const std::vector<int> &atom_of = table.slot_atom();
+  for (int p = 0; p < table.nslot(); p++) {
+    const int i = atom_of[p];
+    slot_vx[p] = v[i][0];
+    slot_vy[p] = v[i][1];
+    slot_vz[p] = v[i][2];
+    slot_gc[p] = gc[i];
+  }
+  PeriShpb::LocalRateCriterion crit;
+  crit.vx = slot_vx.data();
+  crit.vy = slot_vy.data();
+  crit.vz = slot_vz.data();
+  crit.gc = slot_gc.data();
+  crit.rate = slot_rate.data();    // 0 to start: a point's rate is >= 0
+  crit.half_k = class_half_k.data();
+  if (table.corrected())
+    PeriShpb::bond_loop<true>(table, s, class_cw.data(), crit, broken);
+  else
+    PeriShpb::bond_loop<false>(table, s, class_cw.data(), crit, broken);
+  update_local_rates();
+}
+
+// critical stretch of the global-rate modes, re-evaluated every step
+void PairPeriPMBRate::update_global_criterion()
+{
+  const double rate = rate_source->rate();
+  const int ntypes = atom->ntypes;
+  const auto &classes = table.classes();
+  for (size_t k = 0; k < classes.size(); k++) {
+    const int it = classes[k].pairtype / ntypes + 1, jt = classes[k].pairtype % ntypes + 1;
+    class_s0[k] = sqrt(s0_sq_per_gc[it][jt] * law(it, jt)(rate));
+  }
+  const int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++) fix_dg->set_point(i, rate, law(type[i], type[i])(rate));
+}
+
+// local rate mode: smoothed maximum bond stretch rate -> G_c per point
+void PairPeriPMBRate::update_local_rates()
+{
+  const int *type = atom->type;
+  const double dt = update->dt, tau = rate_source->smoothing_time();
+  const double *previous = fix_dg->point_rate();
+  const std::vector<int> &atom_of = table.slot_atom();
+  for (int p = 0; p < table.nown(); p++) {
+    const int i = atom_of[p];
+    const double rate = PeriShpb::smooth_rate(previous[i], slot_rate[p], dt, tau);
+    fix_dg->set_point(i, rate, law(type[i], type[i])(rate));
+  }
+}
+
+/* ----------------------------------------------------------------------
+   energies and virials of the bonds (on the steps that tally them), before the bonds
+   this step broke leave the table: as in peri/pmb, a bond's last step still counts
+------------------------------------------------------------------------- */
+
+void PairPeriPMBRate::bond_energies()
+{
+  PeriShpb::BondSlots s{slot_x.data(),  slot_y.data(),  slot_z.data(), slot_vol.data(),
+                        slot_fx.data(), slot_fy.data(), slot_fz.data()};
+  const std::vector<int> &atom_of = table.slot_atom();
+  const int nown = table.nown();
+  PeriShpb::bond_energy_loop(
+      table, s, class_cw.data(),
+      [&](int pi, int pj, double ei, double ej, double fpair, const double *del) {
+        ev_tally_full(atom_of[pi], ei, 0.0, fpair, del[0], del[1], del[2]);
+        if (pj < nown) ev_tally_full(atom_of[pj], ej, 0.0, fpair, del[0], del[1], del[2]);
+      });
+}
+
+/* ----------------------------------------------------------------------
+   the second pass: the bonds that broke leave the table (their lane's mask bit) and the
+   family of both their ends (fix peri/dg's damage); a bond to a ghost is broken at its
+   owned end here and at the other by the rank that owns the ghost, which sees the same break
+------------------------------------------------------------------------- */
+
+void PairPeriPMBRate::break_bonds()
+{
+  if (broken.empty()) return;
+  const tagint *tag = atom->tag;
+  const double *vfrac = atom->vfrac;
+  const std::vector<int> &atom_of = table.slot_atom();
+  const int nown = table.nown();
+  auto &cols = table.columns();
+  for (const PeriShpb::BrokenLanes &b : broken) {
+    for (int l = 0; l < BondTable::WIDTH; l++) {
+      if (!(b.lanes & (1u << l))) continue;
+      const int i = atom_of[b.first + l];
+      const int pj = table.partner(b.column, l);
+      const int j = atom_of[pj];
+      const int islot = fix_dg->find_slot(i, tag[j]);
+      if (islot >= 0) fix_dg->break_bond(i, islot, vfrac[j]);
+      if (pj < nown) {
+        const int jslot = fix_dg->find_slot(j, tag[i]);
+        if (jslot >= 0) fix_dg->break_bond(j, jslot, vfrac[i]);
+        nbroken_step++;
+      } else if (tag[i] < tag[j]) {
+        nbroken_step++;    // the other owner sees the same break; count it once
+      }
+    }
+    cols[b.column].mask &= (std::uint16_t) ~b.lanes;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   short-range contact: repulsion between any two particles closer than
+   d = min(0.9 |x0_i - x0_j|, factor * spacing), bonded or not; SYMMETRIC: j is pushed with
+   i's force density (peri/pmb), else with its own
+------------------------------------------------------------------------- */
+
+template <int EVFLAG, int SYMMETRIC> void PairPeriPMBRate::compute_contact()
+{
+  if (contact_factor <= 0.0) return;
   const auto *__restrict x = (const double(*)[3]) atom->x[0];
   const auto *__restrict x0 = (const double(*)[3]) atom->x0[0];
   auto *__restrict f = (double(*)[3]) atom->f[0];
@@ -633,7 +701,7 @@ template <int EVFLAG> void PairPeriPMBRate::compute_contact()
   const int newton_pair = force->newton_pair;
   const int periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   const double lc = spacing;
-  const double factor = compat ? COMPAT_CONTACT_FACTOR : contact_factor;
+  const double factor = contact_factor;
   const double d_max = factor * lc;
   // a pair farther apart than d_max never touches; the margin keeps the test exact
   const double skip_sq = d_max * d_max * (1.0 + 1e-12);
@@ -666,12 +734,12 @@ template <int EVFLAG> void PairPeriPMBRate::compute_contact()
       const double dr = r - d_ij;
       const double kspring = micro_modulus[itype][jtype];
       const double delta = horizon[itype][jtype];
-      const double rk = (15.0 * kspring * vfrac[j]) * (dr / delta);
+      // force density on i per partner volume, negative: repulsive
+      const double rk = PeriShpb::contact_force(kspring, delta, r, d_ij) * vfrac[j];
       const double fpair = (r > 0.0) ? -(rk / r) : 0.0;
-      // peri/pmb pushes j with i's force density; the rate mode uses j's own (V_i)
-      const double fpair_j = compat ? fpair
-                                    : ((r > 0.0) ? -((15.0 * kspring * vfrac[i]) * (dr / delta) / r)
-                                                 : 0.0);
+      const double fpair_j = SYMMETRIC
+          ? fpair
+          : ((r > 0.0) ? -(PeriShpb::contact_force(kspring, delta, r, d_ij) * vfrac[i] / r) : 0.0);
       f[i][0] += delx * fpair;
       f[i][1] += dely * fpair;
       f[i][2] += delz * fpair;
@@ -688,159 +756,18 @@ template <int EVFLAG> void PairPeriPMBRate::compute_contact()
   }
 }
 
-/* ----------------------------------------------------------------------
-   bond forces (Eq 3.7), energies, and breaking (Eq 3.6)
-------------------------------------------------------------------------- */
-
-template <int EVFLAG, int MODE> void PairPeriPMBRate::compute_bonds()
-{
-  // LAMMPS's per-atom 2d arrays are contiguous: flat views let the compiler keep
-  // loop invariants in registers instead of reloading row pointers after every store
-  const auto *__restrict x = (const double(*)[3]) atom->x[0];
-  const auto *__restrict v = (const double(*)[3]) atom->v[0];
-  auto *__restrict f = (double(*)[3]) atom->f[0];
-  const double *__restrict vfrac = atom->vfrac;
-  double *__restrict s0 = atom->s0;
-  const tagint *__restrict tag = atom->tag;
-  const double *__restrict gc = fix_dg->gc;
-  double *__restrict s0_next = s0_new;
-  double *__restrict rate_now = inst_rate;
-  const int nlocal = atom->nlocal;
-
-  const int *__restrict bstart = cache.start.data();
-  BondRecord *__restrict bonds = cache.bonds.data();
-  const float *__restrict bcrit = cache.crit_scale.empty() ? nullptr : cache.crit_scale.data();
-  const double *__restrict tab_c = tp_c.data();
-  const double *__restrict tab_s0 = tp_s0.data();
-  const double *__restrict tab_s0_sq = tp_s0_sq_per_gc.data();
-  const double *__restrict tab_s00 = tp_s00.data();
-  const double *__restrict tab_alpha = tp_alpha.data();
-
-  if (MODE == MODE_COMPAT)
-    for (int i = 0; i < nlocal; i++) s0_next[i] = -DBL_MAX;
-  if (MODE == MODE_LOCAL)
-    for (int i = 0; i < nlocal; i++) rate_now[i] = 0.0;
-
-  for (int i = 0; i < nlocal; i++) {
-    const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
-    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-    double s0_i = (MODE == MODE_COMPAT) ? s0_next[i] : 0.0;
-    double rate_i = (MODE == MODE_LOCAL) ? rate_now[i] : 0.0;
-    const int bend = bstart[i + 1];
-    const double vol_i = vfrac[i];
-    for (int b = bstart[i]; b < bend; b++) {
-      BondRecord &bond = bonds[b];
-      if (bond.slot == BROKEN) continue;
-      const int j = bond.j;
-      const int tp = bond.pairtype;
-      const double delx = xtmp - x[j][0], dely = ytmp - x[j][1], delz = ztmp - x[j][2];
-      const double r = sqrt(delx * delx + dely * dely + delz * delz);
-      // stretch (Eq 3.4) with one division per bond (for 1/r): divisions and the root are
-      // the expensive part; round-off of a bond at rest is flushed to exactly 0
-      double stretch = r * bond.inv_r0 - 1.0;
-      if (fabs(stretch) < STRETCH_ROUNDOFF) stretch = 0.0;
-      const double inv_r = (r > 0.0) ? 1.0 / r : 0.0;
-      const double c_ij = tab_c[tp];
-
-      // force density on i: c s V_j w (Eq 3.7), in the operation order of peri/pmb
-      const double rk = ((c_ij * vfrac[j]) * bond.weight) * stretch;
-      const double fbond = -rk * inv_r;
-      fxi += delx * fbond;
-      fyi += dely * fbond;
-      fzi += delz * fbond;
-      const bool both = j < nlocal;
-      double rk_j = 0.0, fbond_j = 0.0;
-      if (both) {
-        rk_j = ((c_ij * vol_i) * bond.weight) * stretch;
-        fbond_j = -rk_j * inv_r;
-        f[j][0] -= delx * fbond_j;
-        f[j][1] -= dely * fbond_j;
-        f[j][2] -= delz * fbond_j;
-      }
-      if (EVFLAG) {
-        const double dr = stretch / bond.inv_r0;
-        ev_tally_full(i, 0.5 * rk * dr, 0.0, fbond * vol_i, delx, dely, delz);
-        if (both) ev_tally_full(j, 0.5 * rk_j * dr, 0.0, fbond_j * vfrac[j], delx, dely, delz);
-      }
-
-      bool broken;
-      if (MODE == MODE_COMPAT) {
-        // peri/pmb's adaptive criterion, with s0 of the previous step
-        broken = stretch > MIN(s0[i], s0[j]);
-        const double s0_candidate = tab_s00[tp] - tab_alpha[tp] * stretch;
-        s0_i = MAX(s0_i, s0_candidate);
-        if (both) s0_next[j] = MAX(s0_next[j], s0_candidate);
-      } else if (MODE == MODE_GLOBAL) {
-        broken = stretch > tab_s0[tp] * (bcrit ? (double) bcrit[b] : 1.0);
-      } else {
-        // G_c of a bond: mean of its end points' G_c (from the previous step's rates)
-        const double crit = bcrit ? (double) bcrit[b] : 1.0;
-        broken = stretch > 0.0 &&
-            stretch * stretch > tab_s0_sq[tp] * 0.5 * (gc[i] + gc[j]) * crit * crit;
-        const double dv[3] = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
-        const double dx[3] = {delx, dely, delz};
-        const double sdot = PeriShpb::bond_stretch_rate(dx, dv, r, 1.0 / bond.inv_r0);
-        rate_i = MAX(rate_i, sdot);
-        if (both) rate_now[j] = MAX(rate_now[j], sdot);
-      }
-
-      if (broken) {
-        // damage counts the quadrature weight only: w = (w G) (1/sqrt(G))^2
-        const double cs = bcrit ? (double) bcrit[b] : 1.0;
-        const double w = bond.weight * cs * cs;
-        fix_dg->break_bond(i, bond.slot, vfrac[j] * w);
-        if (both) {
-          const int jslot = fix_dg->find_slot(j, tag[i]);
-          if (jslot >= 0) fix_dg->break_bond(j, jslot, vol_i * w);
-          nbroken_step++;
-        } else if (tag[i] < tag[j]) {
-          nbroken_step++;    // the other owner sees the same break; count it once
-        }
-        bond.slot = BROKEN;
-      }
-    }
-    f[i][0] += fxi;
-    f[i][1] += fyi;
-    f[i][2] += fzi;
-    if (MODE == MODE_COMPAT) s0_next[i] = s0_i;
-    if (MODE == MODE_LOCAL) rate_now[i] = rate_i;
-  }
-
-  if (MODE == MODE_COMPAT) {
-    // a particle without intact bonds never breaks anything (as in peri/pmb)
-    for (int i = 0; i < nlocal; i++) s0[i] = (s0_next[i] == -DBL_MAX) ? DBL_MAX : s0_next[i];
-  }
-}
-
-/* ----------------------------------------------------------------------
-   local rate mode: smoothed maximum bond stretch rate -> G_c per point
-------------------------------------------------------------------------- */
-
-void PairPeriPMBRate::update_local_rates()
-{
-  const int nlocal = atom->nlocal;
-  int *type = atom->type;
-  const double dt = update->dt;
-  for (int i = 0; i < nlocal; i++) {
-    fix_dg->strain_rate[i] = PeriShpb::smooth_rate(fix_dg->strain_rate[i], inst_rate[i], dt, rate_tau);
-    fix_dg->gc[i] = point_law(type[i])(fix_dg->strain_rate[i]);
-  }
-}
-
 /* ---------------------------------------------------------------------- */
 
 int PairPeriPMBRate::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/,
                                        int * /*pbc*/)
 {
   double **v = atom->v;
-  double *gc = fix_dg->gc;
   int m = 0;
   for (int k = 0; k < n; k++) {
     const int j = list_[k];
     buf[m++] = v[j][0];
     buf[m++] = v[j][1];
     buf[m++] = v[j][2];
-    buf[m++] = gc[j];
   }
   return m;
 }
@@ -848,13 +775,11 @@ int PairPeriPMBRate::pack_forward_comm(int n, int *list_, double *buf, int /*pbc
 void PairPeriPMBRate::unpack_forward_comm(int n, int first, double *buf)
 {
   double **v = atom->v;
-  double *gc = fix_dg->gc;
   int m = 0;
   for (int i = first; i < first + n; i++) {
     v[i][0] = buf[m++];
     v[i][1] = buf[m++];
     v[i][2] = buf[m++];
-    gc[i] = buf[m++];
   }
 }
 
@@ -866,7 +791,7 @@ void *PairPeriPMBRate::extract(const char *name, int &dim)
   if (strcmp(name, "horizon") == 0) return (void *) horizon;
   if (strcmp(name, "micro_modulus") == 0) return (void *) micro_modulus;
   dim = 0;
-  if (strcmp(name, "compat") == 0) return (void *) &compat;
+  if (strcmp(name, "compat") == 0) return (void *) &compat_flag;
   if (strcmp(name, "thickness") == 0) return (void *) &thickness;
   if (strcmp(name, "spacing") == 0) return (void *) &spacing;
   return nullptr;
@@ -876,92 +801,214 @@ void *PairPeriPMBRate::extract(const char *name, int &dim)
 
 double PairPeriPMBRate::memory_usage()
 {
-  double bytes = 2.0 * nmax * sizeof(double);
-  bytes += (double) cache.bonds.capacity() * sizeof(BondRecord);
+  double bytes = table.bytes();
+  bytes += 12.0 * slot_x.capacity() * sizeof(double);
+  bytes += table_tags.capacity() * sizeof(tagint);
   return bytes;
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   restart: one record of named fields (peri_restart_record.h), settings then the
+   coefficients of every type pair; a positional record of an older PERI-SHPB is read too
+------------------------------------------------------------------------- */
 
-void PairPeriPMBRate::write_restart_settings(FILE *fp)
+void PairPeriPMBRate::write_settings_fields(RestartRecord &rec) const
 {
-  fwrite(&compat, sizeof(int), 1, fp);
-  fwrite(&rate_mode, sizeof(int), 1, fp);
-  fwrite(&rate_value, sizeof(double), 1, fp);
-  fwrite(&rate_tau, sizeof(double), 1, fp);
-  fwrite(&thickness, sizeof(double), 1, fp);
-  fwrite(&contact_factor, sizeof(double), 1, fp);
-  fwrite(&spacing_user, sizeof(double), 1, fp);
-  fwrite(&spacing, sizeof(double), 1, fp);
-  int len = rate_var ? (int) strlen(rate_var) + 1 : 0;
-  fwrite(&len, sizeof(int), 1, fp);
-  if (len) fwrite(rate_var, sizeof(char), len, fp);
+  rec.add("style", std::vector<double>{}, {force->pair_style});
+  rec.add("thickness", thickness);
+  rec.add("contact", contact_factor);
+  rec.add("spacing_user", spacing_user);
+  rec.add("spacing", spacing);
+  if (rate_source)
+    rec.add("rate", std::vector<double>{}, [&] {
+      std::vector<std::string> w = {rate_source->name()};
+      for (const auto &a : rate_source->arguments()) w.push_back(a);
+      return w;
+    }());
 }
 
-void PairPeriPMBRate::read_restart_settings(FILE *fp)
+void PairPeriPMBRate::read_settings_fields(const RestartRecord &rec)
 {
-  int len = 0;
+  thickness = rec.number("thickness");
+  contact_factor = rec.number("contact");
+  spacing_user = rec.number("spacing_user");
+  spacing_restart = rec.number("spacing");
+  if (const RestartRecord::Field *f = rec.find("rate")) {
+    if (f->words.empty())
+      error->all(FLERR, "Pair style {}: empty rate record in the restart file", force->pair_style);
+    rate_source = PeriRateSource::restore(
+        lmp, f->words[0], std::vector<std::string>(f->words.begin() + 1, f->words.end()));
+  }
+}
+
+void PairPeriPMBRate::write_coefficients(RestartRecord &rec) const
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (!setflag[i][j]) continue;
+      const std::string pair = fmt::format(" {} {}", i, j);
+      rec.add("c" + pair, micro_modulus[i][j]);
+      rec.add("horizon" + pair, horizon[i][j]);
+      rec.add("gc" + pair, law(i, j).coefficients(), {law(i, j).name()});
+    }
+}
+
+void PairPeriPMBRate::read_coefficients(const RestartRecord &rec)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      const std::string pair = fmt::format(" {} {}", i, j);
+      setflag[i][j] = rec.find("c" + pair) ? 1 : 0;
+      if (!setflag[i][j]) continue;
+      micro_modulus[i][j] = rec.number("c" + pair);
+      horizon[i][j] = rec.number("horizon" + pair);
+      const RestartRecord::Field &g = rec.get("gc" + pair);
+      try {
+        gc_law[i * (atom->ntypes + 1) + j] =
+            PeriShpb::GcLaw::create(g.words.empty() ? "" : g.words[0], g.numbers);
+      } catch (std::invalid_argument &e) {
+        error->all(FLERR, "Pair style {}: the restart file's G_c law of types {} {}: {}",
+                   force->pair_style, i, j, e.what());
+      }
+    }
+}
+
+void PairPeriPMBRate::write_record(FILE *fp, const RestartRecord &rec) const
+{
+  if (comm->me != 0) return;
+  const std::string bytes = rec.serialise();
+  fwrite(bytes.data(), 1, bytes.size(), fp);
+}
+
+bool PairPeriPMBRate::read_record(FILE *fp, RestartRecord &rec, int &first)
+{
+  std::string bytes;
+  long long length = 0;
   if (comm->me == 0) {
-    utils::sfread(FLERR, &compat, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &rate_mode, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &rate_value, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &rate_tau, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &thickness, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &contact_factor, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &spacing_user, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &spacing_restart, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &len, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &first, sizeof(int), 1, fp, nullptr, error);
+    if (first == RestartRecord::MAGIC) {
+      std::int64_t n;
+      utils::sfread(FLERR, &n, sizeof(n), 1, fp, nullptr, error);
+      length = n;
+    }
   }
-  MPI_Bcast(&compat, 1, MPI_INT, 0, world);
-  MPI_Bcast(&rate_mode, 1, MPI_INT, 0, world);
-  MPI_Bcast(&rate_value, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&rate_tau, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&thickness, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&contact_factor, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&spacing_user, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&spacing_restart, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&len, 1, MPI_INT, 0, world);
-  delete[] rate_var;
-  rate_var = nullptr;
-  if (len) {
-    rate_var = new char[len];
-    if (comm->me == 0) utils::sfread(FLERR, rate_var, sizeof(char), len, fp, nullptr, error);
-    MPI_Bcast(rate_var, len, MPI_CHAR, 0, world);
+  MPI_Bcast(&first, 1, MPI_INT, 0, world);
+  if (first != RestartRecord::MAGIC) return false;
+  MPI_Bcast(&length, 1, MPI_LONG_LONG, 0, world);
+  const size_t head = sizeof(std::int32_t) + sizeof(std::int64_t);
+  if (length < (long long) head)
+    error->all(FLERR, "Pair style {}: corrupt restart record", force->pair_style);
+  bytes.resize(length);
+  if (comm->me == 0) {
+    const std::int32_t magic = RestartRecord::MAGIC;
+    const std::int64_t n = length;
+    memcpy(&bytes[0], &magic, sizeof(magic));
+    memcpy(&bytes[sizeof(magic)], &n, sizeof(n));
+    utils::sfread(FLERR, &bytes[head], 1, length - head, fp, nullptr, error);
   }
+  MPI_Bcast(&bytes[0], (int) length, MPI_CHAR, 0, world);
+  try {
+    rec = RestartRecord::parse(bytes.data(), bytes.size());
+  } catch (std::invalid_argument &e) {
+    error->all(FLERR, "Pair style {}: restart file: {}", force->pair_style, e.what());
+  }
+  return true;
 }
 
 void PairPeriPMBRate::write_restart(FILE *fp)
 {
-  write_restart_settings(fp);
-  for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) {
-      fwrite(&setflag[i][j], sizeof(int), 1, fp);
-      if (!setflag[i][j]) continue;
-      double rec[4 + PeriShpb::GcLaw::PACKED_SIZE] = {micro_modulus[i][j], horizon[i][j],
-                                                      s00[i][j], alpha[i][j]};
-      const std::vector<double> law = gc_law[i][j].pack();
-      for (int k = 0; k < PeriShpb::GcLaw::PACKED_SIZE; k++) rec[4 + k] = law[k];
-      fwrite(rec, sizeof(double), 4 + PeriShpb::GcLaw::PACKED_SIZE, fp);
-    }
+  RestartRecord rec;
+  write_settings_fields(rec);
+  write_coefficients(rec);
+  write_record(fp, rec);
 }
 
 void PairPeriPMBRate::read_restart(FILE *fp)
 {
-  read_restart_settings(fp);
   allocate();
-  constexpr int nrec = 4 + PeriShpb::GcLaw::PACKED_SIZE;
+  RestartRecord rec;
+  int first = 0;
+  if (!read_record(fp, rec, first)) {
+    read_old_restart(fp, first);
+    return;
+  }
+  read_settings_fields(rec);
+  read_coefficients(rec);
+}
+
+/* ----------------------------------------------------------------------
+   the positional record of PERI-SHPB before named records: compat flag, rate mode (0
+   constant, 1 variable, 2 local), rate, tau, thickness, contact factor, user spacing,
+   spacing, rate variable (length, chars); then per type pair I <= J: setflag, and if set
+   c, delta, s00, alpha and the G_c law (kind 0/1/2 = constant/linear/power, a, b, rate0, n)
+------------------------------------------------------------------------- */
+
+void PairPeriPMBRate::read_old_restart(FILE *fp, int compat)
+{
+  MPI_Bcast(&compat, 1, MPI_INT, 0, world);
+  if (compat != 0)
+    error->all(FLERR,
+               "This restart file was written by 'pair_style peri/pmb/rate compat' of an older "
+               "PERI-SHPB, which is now pair_style peri/pmb/rate/compat: start from a data "
+               "file, or re-create the restart file with this version");
+  int mode = 0, len = 0;
+  double numbers[7];
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &mode, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, numbers, sizeof(double), 6, fp, nullptr, error);
+    utils::sfread(FLERR, &len, sizeof(int), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&mode, 1, MPI_INT, 0, world);
+  MPI_Bcast(numbers, 6, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&len, 1, MPI_INT, 0, world);
+  std::string var(len, '\0');
+  if (len) {
+    if (comm->me == 0) utils::sfread(FLERR, &var[0], 1, len, fp, nullptr, error);
+    MPI_Bcast(&var[0], len, MPI_CHAR, 0, world);
+    var.resize(strlen(var.c_str()));
+  }
+  const double rate = numbers[0], tau = numbers[1];
+  thickness = numbers[2];
+  contact_factor = numbers[3];
+  spacing_user = numbers[4];
+  spacing_restart = numbers[5];
+  if (mode == 0)
+    rate_source = PeriRateSource::restore(lmp, "constant", {fmt::format("{:.17g}", rate)});
+  else if (mode == 1)
+    rate_source = PeriRateSource::restore(lmp, "variable", {var});
+  else if (mode == 2)
+    rate_source = PeriRateSource::restore(lmp, "local", {fmt::format("{:.17g}", tau)});
+  else
+    error->all(FLERR, "Pair style peri/pmb/rate: unknown rate mode {} in an old restart file",
+               mode);
+
+  static const char *old_law[3] = {"constant", "linear", "power"};
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       if (comm->me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (!setflag[i][j]) continue;
-      double rec[nrec];
-      if (comm->me == 0) utils::sfread(FLERR, rec, sizeof(double), nrec, fp, nullptr, error);
-      MPI_Bcast(rec, nrec, MPI_DOUBLE, 0, world);
+      double rec[9];
+      if (comm->me == 0) utils::sfread(FLERR, rec, sizeof(double), 9, fp, nullptr, error);
+      MPI_Bcast(rec, 9, MPI_DOUBLE, 0, world);
       micro_modulus[i][j] = rec[0];
       horizon[i][j] = rec[1];
-      s00[i][j] = rec[2];
-      alpha[i][j] = rec[3];
-      if (!compat) gc_law[i][j] = PeriShpb::GcLaw::unpack(&rec[4]);
+      const int kind = (int) rec[4];
+      if (kind < 0 || kind > 2)
+        error->all(FLERR, "Pair style peri/pmb/rate: unknown G_c law {} in an old restart file",
+                   kind);
+      std::vector<double> coeff;
+      if (kind == 0) coeff = {rec[6]};
+      if (kind == 1) coeff = {rec[5], rec[6]};
+      if (kind == 2) coeff = {rec[6], rec[7], rec[8]};
+      try {
+        gc_law[i * (atom->ntypes + 1) + j] = PeriShpb::GcLaw::create(old_law[kind], coeff);
+      } catch (std::invalid_argument &e) {
+        error->all(FLERR, "Pair style peri/pmb/rate: old restart file, types {} {}: {}", i, j,
+                   e.what());
+      }
     }
+  if (comm->me == 0)
+    utils::logmesg(lmp,
+                   "  peri/pmb/rate: read the positional restart record of an older PERI-SHPB\n");
 }

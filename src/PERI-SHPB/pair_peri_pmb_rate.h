@@ -12,16 +12,31 @@ PairStyle(peri/pmb/rate,PairPeriPMBRate);
 #define LMP_PAIR_PERI_PMB_RATE_H
 
 #include "pair.h"
-#include "peri_pmb_kernels.h"
+#include "peri_bond_kernel.h"
+#include "peri_bond_table.h"
+#include "peri_gc_law.h"
 
+#include <memory>
+#include <string>
 #include <vector>
+
+namespace PeriShpb {
+class RestartRecord;
+}
 
 namespace LAMMPS_NS {
 
+class PeriRateSource;
+
+// Bond-based PMB peridynamics whose critical stretch follows from a strain-rate-dependent
+// G_c (Eqs 3.5-3.7), plus a short-range contact. The bonds live in fix peri/dg (created if
+// the input has none); at every neighbor list build the pair lays the intact ones out in a
+// vectorised BondTable, and each step runs one pass over it (forces, and the bonds the
+// criterion breaks) and a second pass over the bonds that broke (fix peri/dg's damage).
+// pair_style peri/pmb/rate/compat (PairPeriPMBRateCompat) is this machinery with peri/pmb's
+// coefficients and criterion.
 class PairPeriPMBRate : public Pair {
  public:
-  enum RateMode { RATE_CONSTANT, RATE_VARIABLE, RATE_LOCAL };
-
   PairPeriPMBRate(class LAMMPS *);
   ~PairPeriPMBRate() override;
 
@@ -32,74 +47,73 @@ class PairPeriPMBRate : public Pair {
   double init_one(int, int) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
-  void write_restart_settings(FILE *) override;
-  void read_restart_settings(FILE *) override;
   void *extract(const char *, int &) override;
   double memory_usage() override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
 
  protected:
-  int compat;        // 1 = reproduce pair_style peri/pmb (c, delta, s00, alpha)
-  int rate_mode;
-  double rate_value;     // RATE_CONSTANT
-  char *rate_var;        // RATE_VARIABLE
-  int rate_ivar;
-  double rate_tau;       // RATE_LOCAL smoothing time
-  double thickness;      // 2d sheet thickness
-  double contact_factor;
+  double thickness;          // 2d sheet thickness
+  double contact_factor;     // contact distance <= factor * spacing (0 = no contact)
+  double spacing_user;       // particle spacing given in pair_style (0 = from the volumes)
+  double spacing;            // particle spacing used by the contact and the bond table
+  double spacing_restart;    // the spacing stored in a restart file
+  std::unique_ptr<PeriRateSource> rate_source;
+  bool contact_symmetric;    // peri/pmb's contact: j is pushed with i's force density
+  int compat_flag;           // 1 in pair_style peri/pmb/rate/compat (extract("compat"))
 
   // per type pair
-  double **micro_modulus, **horizon, **s00, **alpha;
-  double **cut_contact;
-  PeriShpb::GcLaw **gc_law;
-  double **s0_sq_per_gc;    // s0^2 = s0_sq_per_gc * G_c
-  double spacing_user;      // particle spacing given in pair_style (0 = from the volumes)
-  double spacing;           // particle spacing used by the contact distance
-  double spacing_restart;   // the spacing stored in a restart file
-  double current_rate;      // rate of RATE_CONSTANT/RATE_VARIABLE at this step
+  double **micro_modulus, **horizon, **cut_contact;
+  double **s0_sq_per_gc;                  // s0^2 = s0_sq_per_gc * G_c
+  std::vector<PeriShpb::GcLaw> gc_law;    // [i * (ntypes + 1) + j]
+  const PeriShpb::GcLaw &law(int i, int j) const;
 
   class FixPeriDG *fix_dg;
 
-  // Flat cache of intact bonds, rebuilt after every neighbor list build: partner local
-  // indices resolved once, bonds between two owned atoms visited once. 24 bytes a bond,
-  // because streaming the bond records is what bounds a large run.
-  struct BondRecord {
-    int j;                      // partner's local index (owned or ghost)
-    unsigned short slot;        // slot in i's family; BROKEN once the bond broke
-    unsigned short pairtype;    // index into the per-type-pair tables
-    double inv_r0;              // 1 / reference length
-    double weight;              // w_ij G_ij: quadrature weight times micro-modulus factor
-  };
-  static constexpr unsigned short BROKEN = 0xFFFF;
-  struct BondCache {
-    std::vector<int> start;    // CSR offsets per owned atom, size nlocal+1
-    std::vector<BondRecord> bonds;
-    // s0_ij / s0 = 1/sqrt(G_ij) per bond, only with a surface correction (else empty, 1)
-    std::vector<float> crit_scale;
-    int nlocal = -1;
-    bigint family_version = -1;
-  } cache;
-
-  // per type-pair tables indexed by BondCache::pairtype
-  std::vector<double> tp_c, tp_s0, tp_s0_sq_per_gc, tp_s00, tp_alpha;
-  std::vector<PeriShpb::GcLaw> tp_law;
-  // the G_c law of a point: that of its own type pair (I,I)
-  const PeriShpb::GcLaw &point_law(int itype) const;
-
-  double *s0_new;    // compat: adaptive critical stretch of the next step
-  double *inst_rate;
-  int nmax;
+  // the bond table, its per-slot arrays (positions, volumes, forces, criterion state) and its
+  // per-class coefficients
+  PeriShpb::BondTable table;
+  std::vector<double> slot_x, slot_y, slot_z, slot_vol, slot_fx, slot_fy, slot_fz;
+  std::vector<double> slot_vx, slot_vy, slot_vz, slot_gc, slot_rate;    // local rate mode
+  std::vector<double> class_cw;                                         // c w of each weight class
+  std::vector<PeriShpb::BrokenLanes> broken;
+  bigint table_version;              // family version the table was built from
+  std::vector<tagint> table_tags;    // tags of the local atoms it was built for
+  int table_nlocal;
   bigint nbroken_step;
   bool rates_ready;    // local mode: G_c of the stored rates has been evaluated
+  std::vector<double> inst_rate;
 
   void allocate();
-  void rebuild_cache();
+  int pairtype(int itype, int jtype) const;
+  // the shared parts of init_style (volumes, the fix, ghost cutoff); quadrature: the one
+  // fix peri/dg's 'auto' resolves to
+  void init_common(const char *quadrature);
+  void update_table();
+  void build_table();
+  void fill_slots();
+  void add_bond_forces();
+  void bond_energies();
+  void break_bonds();
+  template <int EVFLAG, int SYMMETRIC> void compute_contact();
+
+  // what the two styles do differently: their coefficients, criterion and restart fields
+  virtual void bond_pass();
+  virtual void set_class_coefficients();
+  virtual void write_coefficients(PeriShpb::RestartRecord &) const;
+  virtual void read_coefficients(const PeriShpb::RestartRecord &);
+  void write_record(FILE *, const PeriShpb::RestartRecord &) const;
+  // the record of a restart file; false if the file holds the positional record of an older
+  // PERI-SHPB, whose first int is then in `first`
+  bool read_record(FILE *, PeriShpb::RestartRecord &, int &first);
+  void write_settings_fields(PeriShpb::RestartRecord &) const;
+  void read_settings_fields(const PeriShpb::RestartRecord &);
+
+ private:
+  std::vector<double> class_s0, class_half_k;    // criterion per weight class, rate modes
   void update_global_criterion();
   void update_local_rates();
-  template <int EVFLAG, int MODE> void compute_bonds();
-  template <int EVFLAG> void compute_contact();
-  void set_coeff(int, int, int, char **);
+  void read_old_restart(FILE *, int compat);
 };
 
 }    // namespace LAMMPS_NS

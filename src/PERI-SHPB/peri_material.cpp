@@ -12,7 +12,8 @@ namespace PeriShpb {
 namespace {
   double positive_number(const std::vector<std::string> &words, size_t i, const std::string &key)
   {
-    if (i >= words.size()) throw std::invalid_argument("material keyword '" + key + "' needs a value");
+    if (i >= words.size())
+      throw std::invalid_argument("material keyword '" + key + "' needs a value");
     char *end = nullptr;
     const double value = std::strtod(words[i].c_str(), &end);
     if (end == words[i].c_str() || *end != '\0' || !(value > 0.0))
@@ -62,7 +63,8 @@ PeriMaterial parse_material(const std::vector<std::string> &words)
   if (!mat.has_gc_law) {
     if (mat.kic <= 0.0)
       throw std::invalid_argument("material '" + mat.name + "' needs a gc law or a kic value");
-    mat.gc_law = GcLaw::constant(gc_from_fracture_toughness(mat.kic, mat.youngs, mat.poisson, false));
+    mat.gc_law = GcLaw::create(
+        "constant", {gc_from_fracture_toughness(mat.kic, mat.youngs, mat.poisson, false)});
     mat.has_gc_law = true;
   }
   return mat;

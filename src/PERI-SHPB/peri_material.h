@@ -11,6 +11,7 @@
 #ifndef PERI_SHPB_PERI_MATERIAL_H
 #define PERI_SHPB_PERI_MATERIAL_H
 
+#include "peri_gc_law.h"
 #include "peri_pmb_kernels.h"
 
 #include <string>

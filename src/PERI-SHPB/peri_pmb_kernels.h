@@ -13,8 +13,6 @@
 #define PERI_SHPB_PERI_PMB_KERNELS_H
 
 #include <cmath>
-#include <string>
-#include <vector>
 
 namespace PeriShpb {
 
@@ -53,76 +51,33 @@ double critical_stretch_sq_per_gc(int dimension, double micro_modulus, double ho
 double gc_from_fracture_toughness(double kic, double youngs, double poisson, bool plane_strain);
 
 /* ----------------------------------------------------------------------
-   Critical energy release rate as a function of strain rate
+   Bond kinematics, as the bond loop (peri_bond_kernel.h) evaluates it. Templates: T is
+   double or a SIMD vector (peri_simd.h), which supplies its own mul_add (a fused
+   multiply-add); the unit tests call them with both.
 ------------------------------------------------------------------------- */
 
-class GcLaw {
- public:
-  enum class Kind { CONSTANT, LINEAR, POWER };
-
-  GcLaw() = default;    // placeholder until a law is assigned; evaluates to 0
-
-  static GcLaw constant(double gc);
-  // Eq 4.1 form: G_c = a * rate + b
-  static GcLaw linear(double slope, double intercept);
-  // G_c = b * (1 + (rate/rate0)^n)
-  static GcLaw power(double gc_static, double rate0, double exponent);
-  // "constant G" | "linear a b" | "power b rate0 n"; throws std::invalid_argument with a
-  // message meant for the user when the law or its numbers are not acceptable.
-  static GcLaw parse(const std::vector<std::string> &words);
-  static int nwords(const std::string &kind);    // words including the kind, -1 if unknown
-
-  // The law takes the magnitude of the rate it is given (a negative constant or variable rate
-  // counts as its absolute value).
-  double operator()(double rate) const
-  {
-    const double r = std::fabs(rate);
-    switch (kind_) {
-      case Kind::CONSTANT:
-        return b_;
-      case Kind::LINEAR:
-        return a_ * r + b_;
-      case Kind::POWER:
-        return b_ * (1.0 + std::pow(r / rate0_, n_));
-    }
-    return b_;
-  }
-
-  Kind kind() const { return kind_; }
-  double slope() const { return a_; }
-  double intercept() const { return b_; }
-  double rate0() const { return rate0_; }
-  double exponent() const { return n_; }
-  std::string describe() const;
-  std::vector<double> pack() const;
-  static GcLaw unpack(const double *buf);
-  static constexpr int PACKED_SIZE = 5;
-
- private:
-  GcLaw(Kind kind, double a, double b, double rate0, double n) :
-      kind_(kind), a_(a), b_(b), rate0_(rate0), n_(n)
-  {
-  }
-  void validate() const;
-  Kind kind_ = Kind::CONSTANT;
-  double a_ = 0.0, b_ = 0.0, rate0_ = 1.0, n_ = 1.0;
-};
-
-/* ----------------------------------------------------------------------
-   Bond kinematics
-------------------------------------------------------------------------- */
-
-// Eq 3.4
-inline double bond_stretch(double r, double r0)
+template <class T> inline T mul_add(T a, T b, T c)
 {
-  return (r - r0) / r0;
+  return a * b + c;
 }
 
-// Rate of stretch of a bond from the relative position dx = x_i - x_j and velocity
-// dv = v_i - v_j: ds/dt = (dx . dv) / (|dx| r0).
-inline double bond_stretch_rate(const double *dx, const double *dv, double r, double r0)
+template <class T> inline T squared_length(T dx, T dy, T dz)
 {
-  return (dx[0] * dv[0] + dx[1] * dv[1] + dx[2] * dv[2]) / (r * r0);
+  return mul_add(dz, dz, mul_add(dy, dy, dx * dx));
+}
+
+// Eq 3.4 without a division: s = r/r0 - 1 = r (1/r0 - 1/r), from s/r = 1/r0 - 1/r, r^2 and
+// 1/r (r = r^2 (1/r))
+template <class T> inline T stretch_from(T s_over_r, T rsq, T inv_r)
+{
+  return s_over_r * (rsq * inv_r);
+}
+
+// Rate of stretch of a bond from the relative position xi = x_i - x_j and velocity
+// dv = v_i - v_j: ds/dt = (xi . dv) / (r r0).
+template <class T> inline T stretch_rate(T dx, T dy, T dz, T dvx, T dvy, T dvz, T inv_r, T inv_r0)
+{
+  return mul_add(dz, dvz, mul_add(dy, dvy, dx * dvx)) * (inv_r * inv_r0);
 }
 
 // First-order low-pass filter, exact for a piecewise-constant input over dt: the local strain
@@ -131,13 +86,6 @@ inline double smooth_rate(double previous, double instantaneous, double dt, doub
 {
   if (tau <= 0.0) return instantaneous;
   return previous + (1.0 - std::exp(-dt / tau)) * (instantaneous - previous);
-}
-
-// Pairwise force magnitude per unit volume squared along the bond (Eq 3.7 with mu = 1):
-// positive in tension.
-inline double pmb_bond_force(double micro_modulus, double stretch)
-{
-  return micro_modulus * stretch;
 }
 
 // Bond micro-potential of Eq 3.3: w = c s^2 |xi| / 2 (energy per unit volume squared).

@@ -29,9 +29,44 @@
 #ifndef PERI_SHPB_PERI_QUADRATURE_H
 #define PERI_SHPB_PERI_QUADRATURE_H
 
+#include <memory>
+#include <string>
 #include <vector>
 
 namespace PeriShpb {
+
+/* ----------------------------------------------------------------------
+   The quadratures of fix peri/dg as sub-models chosen by name (fix peri/dg quadrature NAME
+   ARGS): one file with its rule and factory (peri_quadrature_<name>.cpp), one line in
+   peri_quadratures.def. A rule gives the weight w_ij of partner j in the family of i.
+------------------------------------------------------------------------- */
+
+class QuadratureRule {
+ public:
+  virtual ~QuadratureRule() = default;
+  // true: partners beyond the horizon whose cells it cuts count too (the family then reaches
+  // horizon + half a cell diagonal)
+  virtual bool partial_cells() const = 0;
+  // weight of the partner at xi = x_j - x_i, r = |xi|, for horizon delta; cell: the side of
+  // the partner's cell; lattice: the lattice spacing (0 if there is no lattice). Asked only
+  // for partners within the family's reach (|xi| <= delta, or delta + half a cell diagonal
+  // with partial cells); 0: not a partner.
+  virtual double weight(const double *xi, double r, double delta, double cell,
+                        double lattice) const = 0;
+};
+
+struct Quadrature {
+  std::string name;
+  std::vector<double> coefficients;    // as given (gauss: the points per axis)
+  std::shared_ptr<const QuadratureRule> rule;
+
+  // the registry; std::invalid_argument with a message for the user
+  static Quadrature create(const std::string &name, const std::vector<double> &coefficients,
+                           int dimension);
+  static int argument_count(const std::string &name);    // -1: unknown
+  static std::vector<std::string> names();
+  static std::string usage(const std::string &name);
+};
 
 /* ----------------------------------------------------------------------
    Gauss-Legendre rule on [-1, 1]

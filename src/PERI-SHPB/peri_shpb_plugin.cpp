@@ -10,12 +10,18 @@
 #include "fix_peri_dg.h"
 #include "fix_shpb_bar.h"
 #include "pair_peri_pmb_rate.h"
+#include "pair_peri_pmb_rate_compat.h"
 
 using namespace LAMMPS_NS;
 
 static Pair *pair_peri_pmb_rate_creator(LAMMPS *lmp)
 {
   return new PairPeriPMBRate(lmp);
+}
+
+static Pair *pair_peri_pmb_rate_compat_creator(LAMMPS *lmp)
+{
+  return new PairPeriPMBRateCompat(lmp);
 }
 
 static Compute *compute_shpb_gauge_creator(LAMMPS *lmp, int argc, char **argv)
@@ -50,6 +56,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "peri/pmb/rate";
   plugin.info = "PERI-SHPB: strain-rate-dependent PMB peridynamics";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_peri_pmb_rate_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "peri/pmb/rate/compat";
+  plugin.info = "PERI-SHPB: LAMMPS's peri/pmb on the vectorised bond table of peri/pmb/rate";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_peri_pmb_rate_compat_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "fix";

@@ -35,7 +35,7 @@ run             0
 """
 
 REFERENCE = "pair_style peri/pmb\npair_coeff * * 1.6863e22 0.0015001 0.0005 0.25"
-COMPAT = "pair_style peri/pmb/rate compat\npair_coeff * * 1.6863e22 0.0015001 0.0005 0.25"
+COMPAT = "pair_style peri/pmb/rate/compat\npair_coeff * * 1.6863e22 0.0015001 0.0005 0.25"
 
 
 def relative_difference(a, b):

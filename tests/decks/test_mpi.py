@@ -38,7 +38,7 @@ MODES = {
     # partial volumes and surface correction: the factors of ghost partners are communicated
     "dg": ("peri/pmb/rate rate constant 30",
            f"* * youngs {YOUNGS} horizon ${{delta}} gc linear 27.13 43.80"),
-    "compat": ("peri/pmb/rate compat", "* * 1.6863e22 ${delta} 0.0005 0.25"),
+    "compat": ("peri/pmb/rate/compat", "* * 1.6863e22 ${delta} 0.0005 0.25"),
     # tearing drives stretch rates near 1e6 1/s: a weak power law lets bonds still break
     "local": ("peri/pmb/rate rate local 2e-8",
               f"* * youngs {YOUNGS} horizon ${{delta}} gc power 43.80 1000.0 0.5"),

@@ -1,19 +1,22 @@
 """write_restart / read_restart continues identically: bond states, adaptive critical stretch
 (compat), local rate history, pair settings and coefficients (issue 2)."""
 
+import gzip
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from decks import RHO, YOUNGS, block
-import shutil
 
-from lmprun import ROOT, read_dump, run_ok
+from lmprun import ROOT, read_dump, run, run_ok
 
 DX = 1e-4
 DT = 0.2 * DX / (YOUNGS / RHO) ** 0.5
 
 MODES = {
-    "compat": ("peri/pmb/rate compat", "* * 1.6863e22 ${delta} 0.0005 0.25"),
+    "compat": ("peri/pmb/rate/compat", "* * 1.6863e22 ${delta} 0.0005 0.25"),
     "local": ("peri/pmb/rate rate local 2e-8",
               f"* * youngs {YOUNGS} horizon ${{delta}} gc power 43.80 1000.0 0.5"),
     "variable": ("peri/pmb/rate rate v_rate",
@@ -101,3 +104,58 @@ def test_restart_continues_identically(tmp_path, mode):
                 "f_PD[7]", "f_PD[8]"):
         scale = max(np.max(np.abs(a[col])), 1e-300)
         assert np.max(np.abs(a[col] - b[col])) <= 1e-9 * scale, col
+
+
+# Restart files of PERI-SHPB before named records (commit b672724, positional records),
+# written by reference/old_restart.in: a torn 5x4x4 block in the local rate mode with a
+# power G_c law, Gauss quadrature and the energy correction, after 30 steps (685 of 3201 bonds
+# broken), and the same deck in the old compat mode; old_local.dump is the old build's state
+# right after writing the file (a run 0).
+REFERENCE = Path(__file__).parent / "reference"
+
+RESUME_OLD = """
+read_restart    old.restart
+neighbor        3e-5 bin
+fix             1 all nve
+fix             PD all peri/dg quadrature gauss 2 correction energy
+dump            d all custom 1 new.dump id x y z vx vy fx fy fz f_PD[1] f_PD[2] f_PD[3] f_PD[4] &
+                f_PD[5] f_PD[6]
+dump_modify     d format float %.17g
+run             0
+"""
+
+
+def unpack(name, dest):
+    with gzip.open(REFERENCE / f"{name}.gz", "rb") as src, open(dest, "wb") as out:
+        shutil.copyfileobj(src, out)
+
+
+def test_reads_old_positional_restart(tmp_path):
+    unpack("old_local.restart", tmp_path / "old.restart")
+    unpack("old_local.dump", tmp_path / "old.dump")
+    res = run_ok(RESUME_OLD, tmp_path)
+    assert "read the positional restart record of an older PERI-SHPB" in res.log
+    # the settings and the law came back: the log quotes them
+    assert "G_c = 43.8 * (1 + (rate/1000)^0.5)" in res.log
+    (_, old), = read_dump(tmp_path / "old.dump")
+    (_, new), = read_dump(tmp_path / "new.dump")
+    assert np.array_equal(old["id"], new["id"])
+    assert old["f_PD[1]"].max() > 0.1, "the stored state must hold broken bonds"
+    for col in ("x", "y", "vx", "vy", "f_PD[3]", "f_PD[4]", "f_PD[5]", "f_PD[6]"):
+        scale = max(np.max(np.abs(old[col])), 1e-300)
+        assert np.max(np.abs(old[col] - new[col])) <= 1e-12 * scale, col
+    # rates and forces are recomputed by this build: equal to round-off
+    for col in ("f_PD[2]", "fx", "fy", "fz"):
+        scale = max(np.max(np.abs(old[col])), 1e-300)
+        assert np.max(np.abs(old[col] - new[col])) <= 1e-9 * scale, col
+    # damage of the bonds broken at this step: the old build took a bond's weight back from
+    # w G (1/sqrt G)^2 with 1/sqrt G in single precision (1e-7 relative); this one reads w
+    scale = np.max(old["f_PD[1]"])
+    assert np.max(np.abs(old["f_PD[1]"] - new["f_PD[1]"])) <= 1e-7 * scale
+
+
+def test_refuses_old_compat_restart(tmp_path):
+    unpack("old_compat.restart", tmp_path / "old.restart")
+    res = run("read_restart old.restart\nrun 0\n", tmp_path)
+    assert res.returncode != 0 and res.error is not None
+    assert "pair_style peri/pmb/rate/compat" in res.error, res.error

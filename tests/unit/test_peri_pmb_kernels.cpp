@@ -71,7 +71,7 @@ TEST(FractureToughness, PaperValue)
 
 TEST(GcLaw, LinearEq41At1348)
 {
-  const GcLaw law = GcLaw::linear(27.13, 43.80);
+  const GcLaw law = GcLaw::create("linear", {27.13, 43.80});
   EXPECT_NEAR(law(13.48), 409.5, 0.05);
   EXPECT_NEAR(law(13.48), 27.13 * 13.48 + 43.80, 1e-12);
   EXPECT_DOUBLE_EQ(law(0.0), 43.80);
@@ -80,10 +80,12 @@ TEST(GcLaw, LinearEq41At1348)
 
 TEST(GcLaw, PowerAndConstant)
 {
-  const GcLaw p = GcLaw::power(40.0, 10.0, 0.5);
+  const GcLaw p = GcLaw::create("power", {40.0, 10.0, 0.5});
   EXPECT_DOUBLE_EQ(p(0.0), 40.0);
   EXPECT_NEAR(p(40.0), 40.0 * (1.0 + 2.0), 1e-12);
-  EXPECT_DOUBLE_EQ(GcLaw::constant(12.5)(1e6), 12.5);
+  EXPECT_DOUBLE_EQ(GcLaw::create("constant", {12.5})(1e6), 12.5);
+  EXPECT_FALSE(GcLaw().defined());
+  EXPECT_DOUBLE_EQ(GcLaw()(3.0), 0.0);
 }
 
 TEST(GcLaw, ParseAndErrors)
@@ -94,30 +96,44 @@ TEST(GcLaw, ParseAndErrors)
   EXPECT_THROW(GcLaw::parse({"exponential", "1", "2"}), std::invalid_argument);
   EXPECT_THROW(GcLaw::parse({"power", "1", "0", "1"}), std::invalid_argument);
   EXPECT_THROW(GcLaw::parse({"constant", "abc"}), std::invalid_argument);
-  EXPECT_THROW(GcLaw::linear(-1.0, 43.8), std::invalid_argument);
+  EXPECT_THROW(GcLaw::create("linear", {-1.0, 43.8}), std::invalid_argument);
+  EXPECT_THROW(GcLaw::create("linear", {1.0}), std::invalid_argument);
   try {
     GcLaw::parse({"exponential"});
     FAIL() << "no exception";
   } catch (std::invalid_argument &e) {
-    EXPECT_NE(std::string(e.what()).find("exponential"), std::string::npos);
+    // names the unknown law and the known ones with their arguments
+    const std::string what = e.what();
+    EXPECT_NE(what.find("exponential"), std::string::npos);
+    EXPECT_NE(what.find("linear a b"), std::string::npos);
   }
 }
 
-TEST(GcLaw, PackRoundTrip)
+TEST(GcLaw, RegistryNamesEveryLawWithItsWordCount)
 {
-  const GcLaw law = GcLaw::power(43.8, 20.0, 1.5);
-  const std::vector<double> buf = law.pack();
-  ASSERT_EQ((int) buf.size(), GcLaw::PACKED_SIZE);
-  const GcLaw back = GcLaw::unpack(buf.data());
+  const std::vector<std::string> names = GcLaw::names();
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_EQ(GcLaw::nwords("constant"), 2);
+  EXPECT_EQ(GcLaw::nwords("linear"), 3);
+  EXPECT_EQ(GcLaw::nwords("power"), 4);
+  EXPECT_EQ(GcLaw::nwords("exponential"), -1);
+  for (const auto &n : names) EXPECT_GT(GcLaw::nwords(n), 1) << n;
+}
+
+// what a restart file records (name and coefficients) makes the same law again
+TEST(GcLaw, NameAndCoefficientsRoundTrip)
+{
+  const GcLaw law = GcLaw::create("power", {43.8, 20.0, 1.5});
+  EXPECT_EQ(law.name(), "power");
+  const GcLaw back = GcLaw::create(law.name(), law.coefficients());
   EXPECT_DOUBLE_EQ(back(33.0), law(33.0));
-  EXPECT_EQ(back.kind(), GcLaw::Kind::POWER);
+  EXPECT_EQ(back.describe(), law.describe());
 }
 
 TEST(Material, ParsesLineAndDefaults)
 {
-  const PeriMaterial m = parse_material(
-      {"ZrB2-SiC", "density", "4750", "youngs", "500e9", "kic", "4.68e6", "gc", "linear", "27.13",
-       "43.80"});
+  const PeriMaterial m = parse_material({"ZrB2-SiC", "density", "4750", "youngs", "500e9", "kic",
+                                         "4.68e6", "gc", "linear", "27.13", "43.80"});
   EXPECT_EQ(m.name, "ZrB2-SiC");
   EXPECT_DOUBLE_EQ(m.density, 4750.0);
   EXPECT_DOUBLE_EQ(m.youngs, 500e9);
@@ -131,22 +147,40 @@ TEST(Material, Errors)
 {
   EXPECT_THROW(parse_material({"X", "youngs"}), std::invalid_argument);
   EXPECT_THROW(parse_material({"X", "youngs", "-5"}), std::invalid_argument);
-  EXPECT_THROW(parse_material({"X", "kic", "4e6"}), std::invalid_argument);    // no E
+  EXPECT_THROW(parse_material({"X", "kic", "4e6"}), std::invalid_argument);       // no E
   EXPECT_THROW(parse_material({"X", "youngs", "1e9"}), std::invalid_argument);    // no G_c
   EXPECT_THROW(parse_material({"X", "youngs", "1e9", "colour", "red"}), std::invalid_argument);
   EXPECT_THROW(parse_material({"X", "youngs", "1e9", "gc", "linear", "1"}), std::invalid_argument);
 }
 
-TEST(Kinematics, StretchAndStretchRate)
+// the bond loop's kinematics (peri_bond_kernel.h calls these with SIMD vectors; here with
+// doubles, test_peri_bond_table.cpp with vectors)
+TEST(Kinematics, StretchWithoutDivision)
 {
-  EXPECT_NEAR(bond_stretch(1.01, 1.0), 0.01, 1e-15);
-  EXPECT_NEAR(bond_stretch(0.98, 1.0), -0.02, 1e-15);
+  // s = r (1/r0 - 1/r) is r/r0 - 1
+  for (double r : {0.98e-3, 1.0e-3, 1.0007e-3, 1.3e-3}) {
+    const double r0 = 1e-3, rsq = r * r;
+    const double s = stretch_from(1.0 / r0 - 1.0 / r, rsq, 1.0 / r);
+    EXPECT_NEAR(s, r / r0 - 1.0, 1e-15) << r;
+  }
+  EXPECT_DOUBLE_EQ(squared_length(3.0, 4.0, 12.0), 169.0);
+}
+
+TEST(Kinematics, StretchRate)
+{
   // bond along x stretching at 2 m/s over r0 = 1 mm: ds/dt = 2000 1/s
-  const double dx[3] = {1e-3, 0.0, 0.0}, dv[3] = {2.0, 0.0, 0.0};
-  EXPECT_NEAR(bond_stretch_rate(dx, dv, 1e-3, 1e-3), 2000.0, 1e-9);
+  EXPECT_NEAR(stretch_rate(1e-3, 0.0, 0.0, 2.0, 0.0, 0.0, 1e3, 1e3), 2000.0, 1e-9);
   // transverse motion does not stretch to first order
-  const double dvt[3] = {0.0, 5.0, 0.0};
-  EXPECT_DOUBLE_EQ(bond_stretch_rate(dx, dvt, 1e-3, 1e-3), 0.0);
+  EXPECT_DOUBLE_EQ(stretch_rate(1e-3, 0.0, 0.0, 0.0, 5.0, 0.0, 1e3, 1e3), 0.0);
+  // (xi . dv) / (r r0) for a bond out of the axes
+  const double dx = 3e-4, dy = -4e-4, dz = 12e-4, r = 13e-4, r0 = 12.9e-4;
+  EXPECT_NEAR(stretch_rate(dx, dy, dz, 1.0, 2.0, -0.5, 1.0 / r, 1.0 / r0),
+              (dx * 1.0 + dy * 2.0 - dz * 0.5) / (r * r0), 1e-9);
+}
+
+TEST(Kinematics, BondEnergyIsHalfCSquaredStretchLength)
+{
+  EXPECT_DOUBLE_EQ(pmb_bond_energy(2.0, 0.01, 3.0), 0.5 * 2.0 * 1e-4 * 3.0);
 }
 
 TEST(Kinematics, SmoothingIsExactExponential)
