@@ -33,7 +33,6 @@ struct Block {
   std::vector<double> x, x0;    // 3 n
   std::vector<int> start, partner;
   std::vector<double> r0, weight;
-  std::vector<int> pairtype;
 };
 
 Block make_block(int nx, int ny, int nz, double dx, double m)
@@ -71,7 +70,6 @@ Block make_block(int nx, int ny, int nz, double dx, double m)
               b.partner.push_back(p);
               b.r0.push_back(r);
               b.weight.push_back(1.0);
-              b.pairtype.push_back(0);
             }
         b.start[a + 1] = (int) b.partner.size();
       }
@@ -105,15 +103,24 @@ int main(int argc, char **argv)
   Block b = make_block(nx, ny, nz, dx, 3.0001);
   const size_t nbond = b.partner.size() / 2;
 
+  std::vector<const double *> r0_rows, w_rows;
+  std::vector<std::uint16_t> slot;
+  for (int i = 0; i < b.n; i++) {
+    r0_rows.push_back(b.r0.data() + b.start[i]);
+    w_rows.push_back(b.weight.data() + b.start[i]);
+    for (int k = b.start[i]; k < b.start[i + 1]; k++) slot.push_back(k - b.start[i]);
+  }
+  std::vector<int> type(b.n, 1);
   BondTableInput in;
   in.nown = in.nall = b.n;
   in.x = b.x.data();
   in.spacing = dx;
   in.start = b.start.data();
   in.partner = b.partner.data();
-  in.r0 = b.r0.data();
-  in.pairtype = b.pairtype.data();
-  in.weight = b.weight.data();
+  in.slot = slot.data();
+  in.r0 = r0_rows.data();
+  in.weight = w_rows.data();
+  in.type = type.data();
   BondTable table;
   double t0 = now();
   table.build(in);

@@ -3,11 +3,14 @@
 (3487 particles, 1000 steps, a cylinder shattered by an indenter), run side by side on this
 machine: loop-time ratio, forces at steps 100 and 200, and the final broken-bond count.
 
-Only the pair style lines differ between the two decks (plus output commands).
-Usage: bench/bench_compat.py [--np N] [--repeat K]
+Only the pair style lines differ between the two decks (plus output commands). With
+--baseline BUILD, another build of the plugin (one from before peri/pmb/rate/compat was its own
+style: `pair_style peri/pmb/rate compat`) runs the compat deck alongside.
+Usage: bench/bench_compat.py [--np N] [--repeat K] [--baseline BUILD]
 """
 
 import argparse
+import os
 import platform
 import re
 import sys
@@ -17,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "decks"))
+import lmprun  # noqa: E402
 from lmprun import lammps_source_dir, read_dump, run_ok  # noqa: E402
 
 OUTPUT = """
@@ -45,17 +49,30 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--np", type=int, default=1)
     ap.add_argument("--repeat", type=int, default=1, help="alternate the two runs K times")
+    ap.add_argument("--baseline", type=Path, default=None,
+                    help="build directory of an older PERI-SHPB (compat as a keyword)")
     args = ap.parse_args()
     ref_deck, compat_deck = decks()
+    old_deck = compat_deck.replace("pair_style      peri/pmb/rate/compat",
+                                   "pair_style      peri/pmb/rate compat")
+    this_build = os.environ.get("PERI_SHPB_BUILD", str(lmprun.ROOT / "build"))
     work = Path(tempfile.mkdtemp(prefix="bench_compat_"))
-    times = {"peri/pmb": [], "compat": []}
+    times = {"peri/pmb": [], "compat": [], "baseline": []}
+    print(f"load average at the start: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     for k in range(args.repeat):
+        lmprun.ENV["PERI_SHPB_BUILD"] = this_build
         ref = run_ok(ref_deck, work / f"ref{k}", np=args.np)
         mine = run_ok(compat_deck, work / f"compat{k}", np=args.np)
         times["peri/pmb"].append(ref.loop_time())
         times["compat"].append(mine.loop_time())
-        print(f"[{k + 1}/{args.repeat}] loop time peri/pmb {times['peri/pmb'][-1]:.3f} s, "
-              f"peri/pmb/rate/compat {times['compat'][-1]:.3f} s", flush=True)
+        line = (f"[{k + 1}/{args.repeat}] loop time peri/pmb {times['peri/pmb'][-1]:.3f} s, "
+                f"peri/pmb/rate/compat {times['compat'][-1]:.3f} s")
+        if args.baseline:
+            lmprun.ENV["PERI_SHPB_BUILD"] = str(args.baseline.resolve())
+            old = run_ok(old_deck, work / f"baseline{k}", np=args.np)
+            times["baseline"].append(old.loop_time())
+            line += f", baseline compat {times['baseline'][-1]:.3f} s"
+        print(line, flush=True)
 
     fr = {s: f for s, f in read_dump(work / "ref0" / "forces.dump")}
     fm = {s: f for s, f in read_dump(work / "compat0" / "forces.dump")}
@@ -75,7 +92,12 @@ def main():
     print(f"machine: {platform.processor() or platform.machine()}, {platform.node()}, "
           f"-np {args.np}")
     print(f"loop time (best of {args.repeat}): peri/pmb {t_ref:.3f} s, compat {t_mine:.3f} s")
-    print(f"speed-up: {t_ref / t_mine:.2f}x (goal >= 4x, aim 6x)")
+    print(f"speed-up: {t_ref / t_mine:.2f}x (goal >= 8x, aim 12x)")
+    if times["baseline"]:
+        t_old = min(times["baseline"])
+        print(f"baseline compat {t_old:.3f} s: {t_ref / t_old:.2f}x peri/pmb; this build "
+              f"{t_old / t_mine:.2f}x the baseline")
+    print(f"load average at the end: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     for step, d in force_diff.items():
         print(f"max relative force difference at step {step}: {d:.2e} (goal <= 1e-10)")
     print(f"broken bonds after 1000 steps: peri/pmb {broken_ref:.0f}, compat {broken_mine:.0f} "

@@ -70,6 +70,7 @@ class FixPeriDG : public Fix {
   bool family_built() const { return !first; }
   bigint family_version() const { return version; }    // bumped when (re)built or restored
   int find_slot(int i, tagint partner_tag) const;
+  int max_partners() const { return maxpartner; }
   // Break bond slot of local atom i: its damage loses the partner's volume times the bond's
   // quadrature weight.
   void break_bond(int i, int slot, double partner_volume)

@@ -46,7 +46,8 @@ PairPeriPMBRate::PairPeriPMBRate(LAMMPS *_lmp) :
     Pair(_lmp), thickness(0.0), contact_factor(DEFAULT_CONTACT_FACTOR), spacing_user(0.0),
     spacing(0.0), spacing_restart(0.0), contact_symmetric(false), compat_flag(0),
     micro_modulus(nullptr), horizon(nullptr), cut_contact(nullptr), s0_sq_per_gc(nullptr),
-    fix_dg(nullptr), table_version(-1), table_nlocal(-1), nbroken_step(0), rates_ready(false)
+    fix_dg(nullptr), table_fix(nullptr), table_version(-1), table_nlocal(-1), nbroken_step(0), rates_ready(false),
+    ev_in_loop(false)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -346,7 +347,8 @@ void PairPeriPMBRate::init_common(const char *quadrature)
 
   // the contact list is short, but bond partners up to the horizon must exist as ghosts
   comm->cutghostuser = MAX(comm->cutghostuser, delta_max + neighbor->skin);
-  table_version = -1;
+  // coefficients may have changed since the table was built (its layout has not)
+  if (table_fix == fix_dg && !table.classes().empty()) set_class_coefficients();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -396,8 +398,8 @@ double PairPeriPMBRate::init_one(int i, int j)
 void PairPeriPMBRate::update_table()
 {
   const int nall = atom->nlocal + atom->nghost;
-  bool rebuild = table_version != fix_dg->family_version() || table_nlocal != atom->nlocal ||
-      (int) table_tags.size() != nall;
+  bool rebuild = table_fix != fix_dg || table_version != fix_dg->family_version() ||
+      table_nlocal != atom->nlocal || (int) table_tags.size() != nall;
   if (!rebuild && neighbor->ago == 0) {
     // a periodic ghost could be another image of the same atom: always rebuild then
     if (domain->xperiodic || domain->yperiodic || domain->zperiodic) rebuild = true;
@@ -418,29 +420,33 @@ void PairPeriPMBRate::build_table()
   const FixPeriDG::FamilyView fam = fix_dg->family();
 
   // the intact bonds of the family, partners resolved to local indices
-  std::vector<int> start(nlocal + 1, 0), partner, ptype;
-  std::vector<double> r0, weight, factor;
+  if (fix_dg->max_partners() > 0xFFFF)
+    error->all(FLERR, "Pair style {} supports at most 65535 partners per particle",
+               force->pair_style);
+  size_t total = 0;
+  for (int i = 0; i < nlocal; i++) total += fam.npartner[i];
+  std::vector<int> start(nlocal + 1), partner(total);
+  std::vector<std::uint16_t> slot(total);
   bool any_factor = false;
+  size_t n = 0;
   for (int i = 0; i < nlocal; i++) {
-    start[i] = (int) partner.size();
+    start[i] = (int) n;
+    const tagint *ptag = fam.partner[i];
     for (int jj = 0; jj < fam.npartner[i]; jj++) {
-      if (fam.partner[i][jj] == 0) continue;
-      int j = atom->map(fam.partner[i][jj]);
+      if (ptag[jj] == 0) continue;
+      int j = atom->map(ptag[jj]);
       if (j < 0) {
         // partner no longer within the ghost cutoff without having broken: break it now
         fix_dg->break_bond(i, jj, vfrac[i]);
         continue;
       }
-      j = domain->closest_image(i, j);
-      partner.push_back(j);
-      r0.push_back(fam.r0[i][jj]);
-      ptype.push_back(pairtype(type[i], type[j]));
-      weight.push_back(fam.weight[i][jj]);
-      factor.push_back(fam.modulus_factor[i][jj]);
+      partner[n] = domain->closest_image(i, j);
+      slot[n] = (std::uint16_t) jj;
       if (fam.modulus_factor[i][jj] != 1.0) any_factor = true;
+      n++;
     }
   }
-  start[nlocal] = (int) partner.size();
+  start[nlocal] = (int) n;
 
   PeriShpb::BondTableInput in;
   in.nown = nlocal;
@@ -449,19 +455,21 @@ void PairPeriPMBRate::build_table()
   in.spacing = spacing;
   in.start = start.data();
   in.partner = partner.data();
-  in.r0 = r0.data();
-  in.pairtype = ptype.data();
-  in.weight = weight.data();
-  in.factor = any_factor ? factor.data() : nullptr;
+  in.slot = slot.data();
+  in.r0 = fam.r0;
+  in.weight = fam.weight;
+  in.factor = any_factor ? fam.modulus_factor : nullptr;
+  in.type = type;
+  in.ntypes = atom->ntypes;
   try {
     table.build(in);
   } catch (std::invalid_argument &e) {
     error->one(FLERR, "Pair style {}: {}", force->pair_style, e.what());
   }
 
-  const size_t n = (size_t) table.nslot() + BondTable::WIDTH;
+  const size_t nslot = (size_t) table.nslot() + BondTable::WIDTH;
   for (auto *v : {&slot_x, &slot_y, &slot_z, &slot_vol, &slot_fx, &slot_fy, &slot_fz})
-    v->assign(n, 0.0);
+    v->assign(nslot, 0.0);
   const std::vector<int> &atom_of = table.slot_atom();
   for (int p = 0; p < table.nslot(); p++) slot_vol[p] = vfrac[atom_of[p]];
   set_class_coefficients();
@@ -469,6 +477,21 @@ void PairPeriPMBRate::build_table()
   table_tags.assign(tag, tag + nall);
   table_nlocal = nlocal;
   table_version = fix_dg->family_version();
+  table_fix = fix_dg;
+
+  // the layout of the table, once per run (summed over the ranks)
+  if (update->setupflag) {
+    double mine[4] = {(double) table.nbonds(), table.bytes(), (double) table.columns().size(),
+                      table.contiguous_share() * table.columns().size()};
+    double all[4];
+    MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_SUM, world);
+    if (comm->me == 0 && all[0] > 0)
+      utils::logmesg(lmp,
+                     "{}: bond table of {:.0f} bonds ({}): {:.1f} bytes per bond, lanes "
+                     "{:.0f}% full, {:.0f}% of columns with consecutive partners\n",
+                     force->pair_style, all[0], PeriShpb::simd::name(), all[1] / all[0],
+                     100.0 * all[0] / (all[2] * BondTable::WIDTH), 100.0 * all[3] / all[2]);
+  }
 }
 
 // c w of each weight class
@@ -537,8 +560,16 @@ void PairPeriPMBRate::compute(int eflag, int vflag)
     update_table();
     fill_slots();
     broken.clear();
+    ev_in_loop = evflag && !eflag_atom && !vflag_atom;
+    loop_ev = PeriShpb::BondEnergy();
     bond_pass();
-    if (evflag) bond_energies();
+    if (ev_in_loop) {
+      if (eflag_global) eng_vdwl += loop_ev.energy;
+      if (vflag_global)
+        for (int k = 0; k < 6; k++) virial[k] += loop_ev.virial[k];
+    } else if (evflag) {
+      bond_energies();
+    }
     break_bonds();
     add_bond_forces();
   }
@@ -552,16 +583,11 @@ void PairPeriPMBRate::compute(int eflag, int vflag)
 
 void PairPeriPMBRate::bond_pass()
 {
-  PeriShpb::BondSlots s{slot_x.data(),  slot_y.data(),  slot_z.data(), slot_vol.data(),
-                        slot_fx.data(), slot_fy.data(), slot_fz.data()};
   if (!rate_source->local()) {
     update_global_criterion();
     PeriShpb::GlobalCriterion crit;
     crit.s0 = class_s0.data();
-    if (table.corrected())
-      PeriShpb::bond_loop<true>(table, s, class_cw.data(), crit, broken);
-    else
-      PeriShpb::bond_loop<false>(table, s, class_cw.data(), crit, broken);
+    run_bond_loop(crit);
     return;
   }
 
@@ -595,10 +621,7 @@ void PairPeriPMBRate::bond_pass()
   crit.gc = slot_gc.data();
   crit.rate = slot_rate.data();    // 0 to start: a point's rate is >= 0
   crit.half_k = class_half_k.data();
-  if (table.corrected())
-    PeriShpb::bond_loop<true>(table, s, class_cw.data(), crit, broken);
-  else
-    PeriShpb::bond_loop<false>(table, s, class_cw.data(), crit, broken);
+  run_bond_loop(crit);
   update_local_rates();
 }
 
@@ -726,6 +749,9 @@ template <int EVFLAG, int SYMMETRIC> void PairPeriPMBRate::compute_contact()
       double delx0 = x0[i][0] - x0[j][0], dely0 = x0[i][1] - x0[j][1], delz0 = x0[i][2] - x0[j][2];
       if (periodic) domain->minimum_image(delx0, dely0, delz0);
       const double rsq0 = delx0 * delx0 + dely0 * dely0 + delz0 * delz0;
+      // d <= 0.9 r0: a pair at least 0.9 r0 apart (with a margin for round-off) is not in
+      // contact, which spares the square roots of nearly every pair
+      if (rsq >= 0.81 * rsq0 * (1.0 + 1e-12)) continue;
       const int jtype = type[j];
       const double r = sqrt(rsq);
       const double d_ij = PeriShpb::contact_distance(sqrt(rsq0), factor, lc);

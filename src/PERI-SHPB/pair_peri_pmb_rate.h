@@ -77,7 +77,8 @@ class PairPeriPMBRate : public Pair {
   std::vector<double> slot_vx, slot_vy, slot_vz, slot_gc, slot_rate;    // local rate mode
   std::vector<double> class_cw;                                         // c w of each weight class
   std::vector<PeriShpb::BrokenLanes> broken;
-  bigint table_version;              // family version the table was built from
+  class FixPeriDG *table_fix;    // the fix and family version the table was built from
+  bigint table_version;
   std::vector<tagint> table_tags;    // tags of the local atoms it was built for
   int table_nlocal;
   bigint nbroken_step;
@@ -94,6 +95,23 @@ class PairPeriPMBRate : public Pair {
   void fill_slots();
   void add_bond_forces();
   void bond_energies();
+  // the loop over the table with a criterion; the energy and virial of this step as well
+  // when they are tallied globally only (per-atom tallies take bond_energies() instead)
+  template <class Criterion> void run_bond_loop(const Criterion &criterion)
+  {
+    PeriShpb::BondSlots s{slot_x.data(),  slot_y.data(),  slot_z.data(), slot_vol.data(),
+                          slot_fx.data(), slot_fy.data(), slot_fz.data()};
+    const double *cw = class_cw.data();
+    if (ev_in_loop) {
+      if (table.corrected()) PeriShpb::bond_loop<true, true>(table, s, cw, criterion, broken, &loop_ev);
+      else PeriShpb::bond_loop<false, true>(table, s, cw, criterion, broken, &loop_ev);
+    } else {
+      if (table.corrected()) PeriShpb::bond_loop<true>(table, s, cw, criterion, broken);
+      else PeriShpb::bond_loop<false>(table, s, cw, criterion, broken);
+    }
+  }
+  bool ev_in_loop;
+  PeriShpb::BondEnergy loop_ev;
   void break_bonds();
   template <int EVFLAG, int SYMMETRIC> void compute_contact();
 

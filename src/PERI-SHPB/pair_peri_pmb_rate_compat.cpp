@@ -169,14 +169,12 @@ void PairPeriPMBRateCompat::bond_pass()
   const std::vector<int> &atom_of = table.slot_atom();
   for (int p = 0; p < table.nslot(); p++) slot_s0[p] = s0[atom_of[p]];
 
-  PeriShpb::BondSlots s{slot_x.data(),  slot_y.data(),  slot_z.data(), slot_vol.data(),
-                        slot_fx.data(), slot_fy.data(), slot_fz.data()};
   PeriShpb::CompatCriterion crit;
   crit.s0 = slot_s0.data();
   crit.s0_next = slot_s0_next.data();
   crit.s00 = class_s00.data();
   crit.alpha = class_alpha.data();
-  PeriShpb::bond_loop<false>(table, s, class_cw.data(), crit, broken);
+  run_bond_loop(crit);
 
   double *s0_out = atom->s0;
   for (int p = 0; p < table.nown(); p++)

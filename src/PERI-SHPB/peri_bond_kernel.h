@@ -26,6 +26,16 @@
 #include <cmath>
 #include <vector>
 
+// the bond loop's pieces must be inlined into it: out of line, a column's vectors go through
+// memory (the compiler's heuristics do not always see that)
+#if defined(__GNUC__)
+#define PERI_SHPB_ALWAYS_INLINE __attribute__((always_inline)) inline
+#define PERI_SHPB_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define PERI_SHPB_ALWAYS_INLINE inline
+#define PERI_SHPB_LAMBDA_INLINE
+#endif
+
 namespace PeriShpb {
 
 // per-slot arrays of the loop (BondTable::slot_atom order), each with WIDTH entries of
@@ -34,6 +44,14 @@ struct BondSlots {
   const double *x = nullptr, *y = nullptr, *z = nullptr;    // positions
   const double *vol = nullptr;                              // volumes
   double *fx = nullptr, *fy = nullptr, *fz = nullptr;       // force densities, accumulated
+};
+
+// energy and virial of the bonds a loop evaluated, as a full neighbor list tallies them
+// (each end's share: ev_tally_full's halves): energy = sum over bond ends of V_other w / 2,
+// virial_ab = sum over bond ends of del_a del_b fpair / 2
+struct BondEnergy {
+  double energy = 0.0;
+  double virial[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 };
 
 // lanes that broke in one column: the column, the slot of its chunk's lane 0, the lanes
@@ -51,6 +69,12 @@ namespace bond_access {
   struct Contiguous {
     Mask m;
     int j;
+    // the lanes whose partner is owned (slot below nown)
+    Mask owned(int nown) const
+    {
+      const int n = nown - j;
+      return m & simd::first_lanes(n < 0 ? 0 : (n > simd::WIDTH ? simd::WIDTH : n));
+    }
     Vec load(const double *a) const { return Vec::load(m, a + j); }
     void add(double *a, Vec v) const { (Vec::load(m, a + j) + v).store(m, a + j); }
     void max(double *a, Vec v) const { simd::max(Vec::load(m, a + j), v).store(m, a + j); }
@@ -59,6 +83,7 @@ namespace bond_access {
   struct Gathered {
     Mask m;
     const int *index;
+    Mask owned(int nown) const { return simd::index_below(m, index, nown); }
     Vec load(const double *a) const { return Vec::gather(m, a, index); }
     void add(double *a, Vec v) const { (Vec::gather(m, a, index) + v).scatter(m, a, index); }
     void max(double *a, Vec v) const
@@ -173,6 +198,7 @@ struct BondLoopData {
   const double *__restrict wide_r0, *__restrict factor;
   const float *__restrict crit;
   const double *__restrict cw;
+  int nown;
 };
 
 // a break found by the loop, recorded out of its way
@@ -189,9 +215,10 @@ template <bool CORRECTED, class Access> struct ColumnWork {
   Access j;
   int c, cls;
   BondGeometry b;
-  simd::Vec g, crit;
+  simd::Vec g, crit, modulus, r0;
 
-  ColumnWork(const BondLoopData &d, int c_, const Access &j_, const simd::Vec (&xi)[4]) :
+  PERI_SHPB_ALWAYS_INLINE ColumnWork(const BondLoopData &d, int c_, const Access &j_,
+                                     const simd::Vec (&xi)[4]) :
       j(j_), c(c_), cls(d.cols[c_].cls)
   {
     using simd::Vec;
@@ -203,45 +230,63 @@ template <bool CORRECTED, class Access> struct ColumnWork {
     const Vec rsq = squared_length(b.dx, b.dy, b.dz);
     b.inv_r = simd::rsqrt(rsq);
     const BondTable::Column &col = d.cols[c];
-    const Vec r0 = (col.kind & BondTable::WIDE)
+    r0 = (col.kind & BondTable::WIDE)
         ? Vec::load(d.wide_r0 + col.wide)
         : Vec::set1(col.r0) + Vec::load(simd::first_lanes(W), d.r0_offset + (size_t) c * W);
     b.inv_r0 = Vec::set1(1.0) / r0;
     const Vec s_over_r = b.inv_r0 - b.inv_r;
     b.s = stretch_from(s_over_r, rsq, b.inv_r);
-    Vec modulus = Vec::set1(d.cw[cls]);
+    modulus = Vec::set1(d.cw[cls]);
     crit = Vec::set1(1.0);
     if (CORRECTED) {
       modulus = modulus * Vec::load(d.factor + (size_t) c * W);
       crit = Vec::load(simd::first_lanes(W), d.crit + (size_t) c * W);
     }
-    // c w G (1/r0 - 1/r), zero in lanes without a bond
+    // c w G (1/r0 - 1/r), zero in lanes without a bond (whatever they hold)
     g = simd::select(j.m, modulus * s_over_r, Vec::zero());
   }
 
-  template <class Criterion>
-  void finish(const BondLoopData &d, const simd::Vec (&xi)[4], simd::Vec (&fi)[3],
-              typename Criterion::Lanes &lanes, const Criterion &criterion, int first,
-              std::vector<BrokenLanes> &broken) const
+  // EV: ev[0] accumulates the energy, ev[1..6] the virial (see BondEnergy)
+  template <bool EV, class Criterion>
+  PERI_SHPB_ALWAYS_INLINE void finish(const BondLoopData &d, const simd::Vec (&xi)[4], simd::Vec (&fi)[3],
+              simd::Vec (&ev)[7], typename Criterion::Lanes &lanes, const Criterion &criterion,
+              int first, std::vector<BrokenLanes> &broken) const
   {
     using simd::Vec;
-    const Vec gi = g * j.load(d.vol), gj = g * xi[3];
+    const Vec vj = j.load(d.vol);
+    const Vec gi = g * vj, gj = g * xi[3];
     fi[0] = simd::fnma(b.dx, gi, fi[0]);
     fi[1] = simd::fnma(b.dy, gi, fi[1]);
     fi[2] = simd::fnma(b.dz, gi, fi[2]);
     j.add(d.fx, b.dx * gj);
     j.add(d.fy, b.dy * gj);
     j.add(d.fz, b.dz * gj);
+    if (EV) {
+      // the owned end i always counts; j only if it is owned too (a ghost's owner counts it)
+      const simd::Mask jown = j.owned(d.nown);
+      const Vec w = simd::select(j.m, Vec::set1(0.5) * modulus * b.s * b.s * r0, Vec::zero());
+      ev[0] = simd::fma(Vec::set1(0.5) * w, vj + simd::select(jown, xi[3], Vec::zero()), ev[0]);
+      const Vec q = Vec::set1(-0.5) * gi * xi[3] *
+          simd::select(jown, Vec::set1(2.0), Vec::set1(1.0));    // del del fpair / 2
+      ev[1] = simd::fma(b.dx * b.dx, q, ev[1]);
+      ev[2] = simd::fma(b.dy * b.dy, q, ev[2]);
+      ev[3] = simd::fma(b.dz * b.dz, q, ev[3]);
+      ev[4] = simd::fma(b.dx * b.dy, q, ev[4]);
+      ev[5] = simd::fma(b.dx * b.dz, q, ev[5]);
+      ev[6] = simd::fma(b.dy * b.dz, q, ev[6]);
+    }
     const simd::Mask breaks = criterion.bond(lanes, j, j.m, b, cls, crit);
     if (simd::any(breaks)) record_break(broken, c, first, breaks.bits());
   }
 };
 
 // The bond forces of every intact bond of the table, accumulated into a.fx/fy/fz, and the
-// lanes the criterion breaks (appended to broken). cw: c w of each weight class.
-template <bool CORRECTED, class Criterion>
+// lanes the criterion breaks (appended to broken). cw: c w of each weight class. EV: also the
+// energy and virial, added to *ev (the forces are the same either way).
+template <bool CORRECTED, bool EV = false, class Criterion>
 void bond_loop(const BondTable &table, const BondSlots &a, const double *cw,
-               const Criterion &criterion, std::vector<BrokenLanes> &broken)
+               const Criterion &criterion, std::vector<BrokenLanes> &broken,
+               BondEnergy *ev = nullptr)
 {
   using simd::Mask;
   using simd::Vec;
@@ -260,8 +305,11 @@ void bond_loop(const BondTable &table, const BondSlots &a, const double *cw,
                        table.wide_r0().data(),
                        CORRECTED ? table.factor().data() : nullptr,
                        CORRECTED ? table.crit_scale().data() : nullptr,
-                       cw};
+                       cw,
+                       table.nown()};
   const Criterion crit = criterion;    // a local copy: its pointers stay in registers
+  Vec acc[7];
+  for (Vec &v : acc) v = Vec::zero();
   for (const BondTable::Chunk &ch : table.chunks()) {
     const int p = ch.first;
     const Mask lanes = simd::first_lanes(ch.lanes);
@@ -269,44 +317,44 @@ void bond_loop(const BondTable &table, const BondSlots &a, const double *cw,
                        Vec::load(lanes, d.z + p), Vec::load(lanes, d.vol + p)};
     Vec fi[3] = {Vec::zero(), Vec::zero(), Vec::zero()};
     typename Criterion::Lanes st = crit.begin(lanes, p);
+    // one column of either kind
+    auto single = [&](int k) PERI_SHPB_LAMBDA_INLINE {
+      const BondTable::Column &col = d.cols[k];
+      const Mask m = Mask::from_bits(col.mask);
+      if (!(col.kind & BondTable::GATHER))
+        ColumnWork<CORRECTED, Contiguous>(d, k, Contiguous{m, col.j}, xi)
+            .template finish<EV>(d, xi, fi, acc, st, crit, p, broken);
+      else
+        ColumnWork<CORRECTED, Gathered>(d, k, Gathered{m, d.jindex + col.j}, xi)
+            .template finish<EV>(d, xi, fi, acc, st, crit, p, broken);
+    };
     int c = ch.col_begin;
     for (; c + 1 < ch.col_end; c += 2) {
       const BondTable::Column &c0 = d.cols[c], &c1 = d.cols[c + 1];
       if (!(c0.kind & BondTable::GATHER) && !(c1.kind & BondTable::GATHER)) {
         const ColumnWork<CORRECTED, Contiguous> w0(d, c, Contiguous{Mask::from_bits(c0.mask), c0.j},
                                                    xi);
-        const ColumnWork<CORRECTED, Contiguous> w1(d, c + 1,
-                                                   Contiguous{Mask::from_bits(c1.mask), c1.j}, xi);
-        w0.finish(d, xi, fi, st, crit, p, broken);
-        w1.finish(d, xi, fi, st, crit, p, broken);
+        const ColumnWork<CORRECTED, Contiguous> w1(
+            d, c + 1, Contiguous{Mask::from_bits(c1.mask), c1.j}, xi);
+        w0.template finish<EV>(d, xi, fi, acc, st, crit, p, broken);
+        w1.template finish<EV>(d, xi, fi, acc, st, crit, p, broken);
       } else {
-        for (int k = c; k < c + 2; k++) {
-          const BondTable::Column &col = d.cols[k];
-          const Mask m = Mask::from_bits(col.mask);
-          if (!(col.kind & BondTable::GATHER))
-            ColumnWork<CORRECTED, Contiguous>(d, k, Contiguous{m, col.j}, xi)
-                .finish(d, xi, fi, st, crit, p, broken);
-          else
-            ColumnWork<CORRECTED, Gathered>(d, k, Gathered{m, d.jindex + col.j}, xi)
-                .finish(d, xi, fi, st, crit, p, broken);
-        }
+        single(c);
+        single(c + 1);
       }
     }
-    if (c < ch.col_end) {
-      const BondTable::Column &col = d.cols[c];
-      const Mask m = Mask::from_bits(col.mask);
-      if (!(col.kind & BondTable::GATHER))
-        ColumnWork<CORRECTED, Contiguous>(d, c, Contiguous{m, col.j}, xi)
-            .finish(d, xi, fi, st, crit, p, broken);
-      else
-        ColumnWork<CORRECTED, Gathered>(d, c, Gathered{m, d.jindex + col.j}, xi)
-            .finish(d, xi, fi, st, crit, p, broken);
-    }
+    if (c < ch.col_end) single(c);
     const Contiguous own{lanes, p};
     own.add(d.fx, fi[0]);
     own.add(d.fy, fi[1]);
     own.add(d.fz, fi[2]);
     crit.end(st, lanes, p);
+  }
+  if (EV) {
+    for (int l = 0; l < simd::WIDTH; l++) {
+      ev->energy += acc[0].lane(l);
+      for (int k = 0; k < 6; k++) ev->virial[k] += acc[k + 1].lane(l);
+    }
   }
 }
 

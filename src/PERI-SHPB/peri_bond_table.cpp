@@ -97,8 +97,9 @@ void BondTable::build(const BondTableInput &in)
   crit_.clear();
   bool corrected = false;
   if (in.factor)
-    for (int b = 0; b < in.start[nown] && !corrected; b++)
-      if (in.factor[b] != 1.0) corrected = true;
+    for (int i = 0; i < nown && !corrected; i++)
+      for (int b = in.start[i]; b < in.start[i + 1]; b++)
+        if (in.factor[i][in.slot[b]] != 1.0) corrected = true;
 
   std::unordered_map<std::uint64_t, int> class_of;
   int last_type = -1, last_class = -1;
@@ -163,7 +164,8 @@ void BondTable::build(const BondTableInput &in)
         // partners, so that a column's partner forces are not loaded while the previous
         // column's overlapping stores are still in flight
         const int cell = ((ox + reach) * side + (oz + reach)) * side + (oy + reach);
-        const int cls = intern(in.pairtype[b], in.weight[b]);
+        const int k = in.slot[b];
+        const int cls = intern((in.type[i] - 1) * in.ntypes + (in.type[j] - 1), in.weight[i][k]);
         int *link = &cell_head_[cell];
         if (*link < 0) touched.push_back(cell);
         for (;;) {
@@ -186,8 +188,8 @@ void BondTable::build(const BondTableInput &in)
         Open &o = open[*link];
         o.mask |= 1u << l;
         o.jl[l] = pj;
-        o.r0[l] = in.r0[b];
-        o.factor[l] = in.factor ? in.factor[b] : 1.0;
+        o.r0[l] = in.r0[i][k];
+        o.factor[l] = in.factor ? in.factor[i][k] : 1.0;
       }
     }
     std::sort(touched.begin(), touched.end());

@@ -42,18 +42,24 @@ namespace PeriShpb {
 
 // the bonds of the particles one rank owns, as the caller hands them to the builder
 struct BondTableInput {
-  int nown = 0;                 // owned particles are local indices 0 .. nown-1
-  int nall = 0;                 // owned and ghost particles
-  const double *x = nullptr;    // 3 * nall positions (spatial order and bond offsets)
-  double spacing = 1.0;         // particle spacing: rows and offsets are rounded with it
+  int nown = 0;                  // owned particles are local indices 0 .. nown-1
+  int nall = 0;                  // owned and ghost particles
+  const double *x = nullptr;     // 3 * nall positions (spatial order and bond offsets)
+  double spacing = 1.0;          // particle spacing: rows and offsets are rounded with it
   // CSR over owned particles (start has nown + 1 entries): every intact bond of particle i,
-  // owned-owned bonds listed at both ends (the builder keeps one)
+  // owned-owned bonds listed at both ends (the builder keeps one): the partner's local index
+  // (the right periodic image), and the bond's slot in i's rows of the arrays below
   const int *start = nullptr;
-  const int *partner = nullptr;      // local index of the partner (the right periodic image)
-  const double *r0 = nullptr;        // reference length
-  const int *pairtype = nullptr;     // type pair of the bond (indexes the caller's tables)
-  const double *weight = nullptr;    // quadrature weight w_ij
-  const double *factor = nullptr;    // micro-modulus factor G_ij (nullptr: all 1)
+  const int *partner = nullptr;
+  const std::uint16_t *slot = nullptr;
+  // per particle and slot: reference length, quadrature weight, micro-modulus factor G_ij
+  // (nullptr: all 1)
+  const double *const *r0 = nullptr;
+  const double *const *weight = nullptr;
+  const double *const *factor = nullptr;
+  // per particle: type (1..ntypes); the bond's type pair is (type_i - 1) ntypes + type_j - 1
+  const int *type = nullptr;
+  int ntypes = 1;
 };
 
 class BondTable {

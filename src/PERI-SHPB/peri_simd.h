@@ -58,6 +58,12 @@ namespace simd {
   {
     return {(__mmask8) (a.m & ~b.m)};
   }    // a and not b
+  // the lanes of m whose index is below n
+  inline Mask index_below(Mask m, const int *index, int n)
+  {
+    const __m256i idx = _mm256_maskz_loadu_epi32(m.m, index);
+    return {_mm256_mask_cmplt_epi32_mask(m.m, idx, _mm256_set1_epi32(n))};
+  }
   inline bool any(Mask a)
   {
     return a.m != 0;
@@ -182,6 +188,12 @@ namespace simd {
   inline Mask andnot(Mask a, Mask b)
   {
     return {_mm256_andnot_pd(b.m, a.m)};
+  }
+  inline Mask index_below(Mask m, const int *index, int n)
+  {
+    const __m128i idx = _mm_loadu_si128((const __m128i *) index);
+    const __m256i below = _mm256_cvtepi32_epi64(_mm_cmplt_epi32(idx, _mm_set1_epi32(n)));
+    return {_mm256_and_pd(m.m, _mm256_castsi256_pd(below))};
   }
   inline bool any(Mask a)
   {
@@ -310,6 +322,10 @@ namespace simd {
   inline Mask andnot(Mask a, Mask b)
   {
     return {a.m && !b.m};
+  }
+  inline Mask index_below(Mask m, const int *index, int n)
+  {
+    return {m.m && *index < n};
   }
   inline bool any(Mask a)
   {

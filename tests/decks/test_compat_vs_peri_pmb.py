@@ -62,3 +62,18 @@ def test_forces_energy_virial_match(tmp_path, amp):
     tr, tm = ref.thermo(), mine.thermo()
     for col in ["PotEng", "Press", "Pxx", "Pyy", "Pzz", "Pxy"]:
         assert abs(tm[col][-1] - tr[col][-1]) <= TOL * max(abs(tr[col][-1]), 1e-300), col
+
+
+# without per-atom computes the energy and virial come from the vectorised bond loop itself
+# (with them, from the separate per-atom pass tested above)
+@pytest.mark.parametrize("amp", ["1e-7", "1.2e-4"])
+def test_global_energy_virial_from_the_bond_loop(tmp_path, amp):
+    deck = CYLINDER.replace("compute         pe all pe/atom\n", "").replace(
+        "compute         st all stress/atom NULL\n", "")
+    deck = "\n".join(l for l in deck.splitlines() if not l.startswith("dump"))
+    ref = run_ok(deck.format(pair=REFERENCE, amp=amp), tmp_path / "ref")
+    mine = run_ok(deck.format(pair=COMPAT, amp=amp), tmp_path / "compat")
+    tr, tm = ref.thermo(), mine.thermo()
+    assert abs(tr["PotEng"][-1]) > 0 and abs(tr["Pxx"][-1]) > 0
+    for col in ["PotEng", "Press", "Pxx", "Pyy", "Pzz", "Pxy", "Pxz", "Pyz"]:
+        assert abs(tm[col][-1] - tr[col][-1]) <= TOL * max(abs(tr[col][-1]), 1e-300), col

@@ -37,7 +37,7 @@ struct Body {
   int nown = 0, nall = 0;
   double h = 1e-4;
   std::vector<double> x, x0, v, vol;
-  std::vector<int> start, partner, ptype;
+  std::vector<int> start, partner;
   std::vector<double> r0, weight, factor;
 };
 
@@ -93,7 +93,6 @@ Body make_body(int nx, int ny, int nz, double m, double jitter, double strain, d
       if (r > delta) continue;
       b.partner.push_back(j);
       b.r0.push_back(r);
-      b.ptype.push_back(0);
       // a weight that depends on the bond only (the same from both ends)
       b.weight.push_back(r > delta - 0.5 * h ? 0.5 : 1.0);
       b.factor.push_back(corrected ? 1.0 + 0.3 * std::sin(1e4 * r) * std::sin(1e4 * r) : 1.0);
@@ -103,20 +102,38 @@ Body make_body(int nx, int ny, int nz, double m, double jitter, double strain, d
   return b;
 }
 
-BondTableInput input_of(const Body &b)
-{
+// the builder's input: rows of the per-bond arrays, slots within them
+struct Input {
+  std::vector<const double *> r0, weight, factor;
+  std::vector<std::uint16_t> slot;
+  std::vector<int> type;
   BondTableInput in;
+};
+
+Input input_of(const Body &b)
+{
+  Input a;
+  for (int i = 0; i < b.nown; i++) {
+    a.r0.push_back(b.r0.data() + b.start[i]);
+    a.weight.push_back(b.weight.data() + b.start[i]);
+    a.factor.push_back(b.factor.data() + b.start[i]);
+    for (int k = b.start[i]; k < b.start[i + 1]; k++) a.slot.push_back(k - b.start[i]);
+  }
+  a.type.assign(b.nall, 1);
+  BondTableInput &in = a.in;
   in.nown = b.nown;
   in.nall = b.nall;
   in.x = b.x.data();
   in.spacing = b.h;
   in.start = b.start.data();
   in.partner = b.partner.data();
-  in.r0 = b.r0.data();
-  in.pairtype = b.ptype.data();
-  in.weight = b.weight.data();
-  in.factor = b.factor.data();
-  return in;
+  in.slot = a.slot.data();
+  in.r0 = a.r0.data();
+  in.weight = a.weight.data();
+  in.factor = a.factor.data();
+  in.type = a.type.data();
+  in.ntypes = 1;
+  return a;
 }
 
 constexpr double C = 1e22;    // micro-modulus
@@ -259,7 +276,7 @@ TEST(BondTable, EveryBondOnceLatticeColumnsContiguous)
 {
   const Body b = make_body(14, 11, 9, 3.0001, 0.0, 0.0);
   BondTable t;
-  t.build(input_of(b));
+  t.build(input_of(b).in);
   EXPECT_EQ(t.nbonds() * 2, b.partner.size());    // each bond of the family once
   // every input bond appears once in the table, with its reference length
   std::multiset<std::pair<int, int>> seen;
@@ -291,7 +308,7 @@ TEST(BondLoop, ForcesMatchPlainLoopOnALattice)
 {
   const Body b = make_body(13, 10, 9, 3.0001, 0.0, 2e-4);
   BondTable t;
-  t.build(input_of(b));
+  t.build(input_of(b).in);
   Slots s(t, b);
   const std::vector<double> cw = class_cw(t);
   std::vector<double> s0(cw.size(), 1.0);
@@ -313,7 +330,7 @@ TEST(BondLoop, IrregularSetWithGhostsAndCorrection)
   for (bool corrected : {false, true}) {
     const Body b = make_body(12, 9, 8, 3.0001, 0.4, 3e-3, 0.66, corrected);
     BondTable t;
-    t.build(input_of(b));
+    t.build(input_of(b).in);
     EXPECT_LT(t.nown(), t.nslot());
     EXPECT_EQ(t.corrected(), corrected);
     if (BondTable::WIDTH > 1) {
@@ -350,7 +367,7 @@ TEST(BondLoop, ClearedLanesCarryNoForce)
 {
   const Body b = make_body(10, 9, 8, 3.0001, 0.2, 3e-3);
   BondTable t;
-  t.build(input_of(b));
+  t.build(input_of(b).in);
   Slots s(t, b);
   const std::vector<double> cw = class_cw(t);
   std::vector<double> s0(cw.size(), 2e-3);
@@ -383,7 +400,7 @@ TEST(BondLoop, LocalRateCriterionAndRates)
 {
   const Body b = make_body(11, 9, 8, 3.0001, 0.3, 3e-3, 0.7);
   BondTable t;
-  t.build(input_of(b));
+  t.build(input_of(b).in);
   Slots s(t, b);
   const std::vector<double> cw = class_cw(t);
   const size_t n = s.x.size();
@@ -431,7 +448,7 @@ TEST(BondLoop, CompatCriterionAndNextCriticalStretch)
 {
   const Body b = make_body(10, 9, 8, 3.0001, 0.0, 3e-3);
   BondTable t;
-  t.build(input_of(b));
+  t.build(input_of(b).in);
   Slots s(t, b);
   const std::vector<double> cw = class_cw(t);
   const size_t n = s.x.size();
@@ -460,7 +477,7 @@ TEST(BondLoop, EnergyPassMatchesPlainLoop)
 {
   const Body b = make_body(10, 8, 7, 3.0001, 0.3, 2e-3, 0.7, true);
   BondTable t;
-  t.build(input_of(b));
+  t.build(input_of(b).in);
   Slots s(t, b);
   const std::vector<double> cw = class_cw(t);
   double energy = 0.0;
@@ -473,4 +490,38 @@ TEST(BondLoop, EnergyPassMatchesPlainLoop)
     return false;
   });
   EXPECT_NEAR(energy, ref.energy, 1e-12 * ref.energy);
+}
+
+// the loop's own energy and virial (the steps that tally them globally) against the scalar
+// pass, on a set with ghosts and a correction; the forces are those of the loop without them
+TEST(BondLoop, EnergyAndVirialInTheLoop)
+{
+  const Body b = make_body(11, 9, 8, 3.0001, 0.3, 2e-3, 0.7, true);
+  BondTable t;
+  t.build(input_of(b).in);
+  Slots s(t, b), plain(t, b);
+  const std::vector<double> cw = class_cw(t);
+  std::vector<double> s0(cw.size(), 1.0);
+  GlobalCriterion crit;
+  crit.s0 = s0.data();
+  std::vector<BrokenLanes> broken;
+  BondEnergy ev;
+  bond_loop<true, true>(t, s.view, cw.data(), crit, broken, &ev);
+  bond_loop<true, false>(t, plain.view, cw.data(), crit, broken);
+  EXPECT_EQ(s.fx, plain.fx);    // bit for bit
+  EXPECT_EQ(s.fz, plain.fz);
+  double energy = 0.0, virial[6] = {0, 0, 0, 0, 0, 0};
+  bond_energy_loop(t, s.view, cw.data(),
+                   [&](int, int pj, double ei, double ej, double fpair, const double *d) {
+                     const int ends = pj < t.nown() ? 2 : 1;
+                     energy += 0.5 * (ei + (ends == 2 ? ej : 0.0));
+                     const double v[6] = {d[0] * d[0], d[1] * d[1], d[2] * d[2],
+                                          d[0] * d[1], d[0] * d[2], d[1] * d[2]};
+                     for (int k = 0; k < 6; k++) virial[k] += 0.5 * ends * v[k] * fpair;
+                   });
+  EXPECT_GT(energy, 0.0);
+  EXPECT_NEAR(ev.energy, energy, 1e-12 * energy);
+  double vmax = 0.0;
+  for (double v : virial) vmax = std::max(vmax, std::fabs(v));
+  for (int k = 0; k < 6; k++) EXPECT_NEAR(ev.virial[k], virial[k], 1e-12 * vmax) << k;
 }
