@@ -166,7 +166,7 @@ int FixPeriDG::setmask()
 {
   // MIN_POST_NEIGHBOR: Modify::setup_post_neighbor() calls only the fixes that ask for it
   // under minimize; without it a minimize as the first run had no bonds at all
-  return POST_NEIGHBOR | MIN_POST_NEIGHBOR | END_OF_STEP;
+  return POST_NEIGHBOR | MIN_POST_NEIGHBOR;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -322,6 +322,7 @@ void FixPeriDG::build_family()
     point_factor[i][0] = point_factor[i][1] = point_factor[i][2] = 1.0;
   }
   correction->apply(*this, ilist, inum);
+  fill_output();
 
   if (domain->xperiodic || domain->yperiodic || domain->zperiodic) {
     for (int i = 0; i < nlocal; i++)
@@ -406,25 +407,22 @@ void FixPeriDG::setup(int /*vflag*/)
   fill_output();
 }
 
-void FixPeriDG::end_of_step()
-{
-  fill_output();
-}
-
 // damage (Eq 3.8), rate, G_c and intact bonds of every owned particle, for dumps and computes
 void FixPeriDG::fill_output()
 {
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) {
-    output[i][0] = family_volume[i] > 0.0 ? 1.0 - intact_volume[i] / family_volume[i] : 0.0;
-    output[i][1] = strain_rate[i];
-    output[i][2] = gc[i];
-    output[i][3] = nintact[i];
-    output[i][4] = family_volume[i];
-    output[i][5] = point_factor[i][0];
-    output[i][6] = point_factor[i][1];
-    output[i][7] = point_factor[i][2];
-  }
+  for (int i = 0; i < atom->nlocal; i++) fill_row(i);
+}
+
+void FixPeriDG::fill_row(int i)
+{
+  output[i][0] = damage(i);
+  output[i][1] = strain_rate[i];
+  output[i][2] = gc[i];
+  output[i][3] = nintact[i];
+  output[i][4] = family_volume[i];
+  output[i][5] = point_factor[i][0];
+  output[i][6] = point_factor[i][1];
+  output[i][7] = point_factor[i][2];
 }
 
 /* ----------------------------------------------------------------------
@@ -498,6 +496,7 @@ void FixPeriDG::set_arrays(int i)
   family_volume[i] = intact_volume[i] = nintact[i] = 0.0;
   strain_rate[i] = gc[i] = 0.0;
   point_factor[i][0] = point_factor[i][1] = point_factor[i][2] = 1.0;
+  fill_row(i);
 }
 
 void FixPeriDG::copy_arrays(int i, int j, int /*delflag*/)
@@ -510,6 +509,7 @@ void FixPeriDG::copy_arrays(int i, int j, int /*delflag*/)
     modulus_factor[j][m] = modulus_factor[i][m];
   }
   for (int d = 0; d < 3; d++) point_factor[j][d] = point_factor[i][d];
+  for (int d = 0; d < NOUTPUT; d++) output[j][d] = output[i][d];
   family_volume[j] = family_volume[i];
   intact_volume[j] = intact_volume[i];
   nintact[j] = nintact[i];
@@ -553,6 +553,7 @@ int FixPeriDG::unpack_exchange(int nlocal, double *buf)
   strain_rate[nlocal] = buf[m++];
   gc[nlocal] = buf[m++];
   for (int d = 0; d < 3; d++) point_factor[nlocal][d] = buf[m++];
+  fill_row(nlocal);
   return m;
 }
 

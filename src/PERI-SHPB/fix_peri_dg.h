@@ -36,7 +36,6 @@ class FixPeriDG : public Fix {
   void init_list(int, class NeighList *) override;
   void setup_post_neighbor() override;
   void setup(int) override;
-  void end_of_step() override;
   double compute_vector(int) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
@@ -78,6 +77,8 @@ class FixPeriDG : public Fix {
     partner[i][slot] = 0;
     intact_volume[i] -= partner_volume * weight[i][slot];
     nintact[i] -= 1.0;
+    output[i][0] = damage(i);
+    output[i][3] = nintact[i];
   }
 
   // --- the quadrature and the surface correction, by name
@@ -91,8 +92,8 @@ class FixPeriDG : public Fix {
   const double *point_gc() const { return gc; }    // ghosts: after forward_point_gc()
   void set_point(int i, double rate, double gc_value)
   {
-    strain_rate[i] = rate;
-    gc[i] = gc_value;
+    output[i][1] = strain_rate[i] = rate;
+    output[i][2] = gc[i] = gc_value;
   }
   void forward_point_gc();
 
@@ -130,7 +131,9 @@ class FixPeriDG : public Fix {
   double *family_volume, *intact_volume;    // sum of V_j w_ij over all / intact bonds
   double *nintact;                          // number of intact bonds
   double *strain_rate, *gc;                 // per-point rate and G_c
-  double **output;                          // per-atom output: damage, rate, G_c, intact bonds
+  // per-atom output: damage, rate, G_c, intact bonds, family volume, g_x g_y g_z; kept up to
+  // date as the state changes (no pass over all atoms per step)
+  double **output;
   class NeighList *list;
   // what pack_forward_comm sends
   double **forward_array;
@@ -141,6 +144,11 @@ class FixPeriDG : public Fix {
   double family_radius() const;
   double cell_size(double) const;
   void fill_output();
+  void fill_row(int i);
+  double damage(int i) const
+  {
+    return family_volume[i] > 0.0 ? 1.0 - intact_volume[i] / family_volume[i] : 0.0;
+  }
   void allocate_partners(int);
   void set_quadrature(const std::string &name, const std::vector<double> &args);
   void set_correction(const std::string &name);
