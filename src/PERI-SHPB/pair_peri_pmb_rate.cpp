@@ -47,7 +47,7 @@ PairPeriPMBRate::PairPeriPMBRate(LAMMPS *_lmp) :
     spacing(0.0), spacing_restart(0.0), contact_symmetric(false), compat_flag(0),
     micro_modulus(nullptr), horizon(nullptr), cut_contact(nullptr), s0_sq_per_gc(nullptr),
     fix_dg(nullptr), table_fix(nullptr), table_version(-1), table_nlocal(-1), nbroken_step(0), rates_ready(false),
-    ev_in_loop(false)
+    ev_in_loop(false), points_rate(0.0), points_nlocal(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -362,6 +362,7 @@ void PairPeriPMBRate::init_style()
   rate_source->init();
   comm_forward = rate_source->local() ? 3 : 0;
   rates_ready = false;
+  points_rate = std::nan("");    // the laws may have changed: set every point again
 }
 
 /* ---------------------------------------------------------------------- */
@@ -635,8 +636,15 @@ void PairPeriPMBRate::update_global_criterion()
     const int it = classes[k].pairtype / ntypes + 1, jt = classes[k].pairtype % ntypes + 1;
     class_s0[k] = sqrt(s0_sq_per_gc[it][jt] * law(it, jt)(rate));
   }
+  // G_c of each particle: the law of its type at this rate, evaluated once per type; set only
+  // when the rate changed (particles that change ranks carry theirs along)
+  if (rate == points_rate && atom->nlocal == points_nlocal) return;
+  std::vector<double> gc_of_type(ntypes + 1);
+  for (int t = 1; t <= ntypes; t++) gc_of_type[t] = law(t, t)(rate);
   const int *type = atom->type;
-  for (int i = 0; i < atom->nlocal; i++) fix_dg->set_point(i, rate, law(type[i], type[i])(rate));
+  for (int i = 0; i < atom->nlocal; i++) fix_dg->set_point(i, rate, gc_of_type[type[i]]);
+  points_rate = rate;
+  points_nlocal = atom->nlocal;
 }
 
 // local rate mode: smoothed maximum bond stretch rate -> G_c per point
@@ -738,7 +746,7 @@ template <int EVFLAG, int SYMMETRIC> void PairPeriPMBRate::compute_contact()
     const int i = ilist[ii];
     const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
     const int itype = type[i];
-    int *jlist = firstneigh[i];
+    const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;

@@ -129,6 +129,8 @@ class PairPeriPMBRate : public Pair {
 
  private:
   std::vector<double> class_s0, class_half_k;    // criterion per weight class, rate modes
+  double points_rate;    // global modes: the rate the points' G_c were last set for
+  int points_nlocal;
   void update_global_criterion();
   void update_local_rates();
   void read_old_restart(FILE *, int compat);
