@@ -137,21 +137,11 @@ void FixPeriNeighDG::mirror()
   const tagint *const *tags = fix_dg->partner_tags();
   for (int i = 0; i < nlocal; i++) {
     if (count[i] > maxpartner)
-      error->one(FLERR, "Fix PERI_NEIGH/DG: an atom has {} bonds, more than the {} of the "
-                 "family it mirrored first", count[i], maxpartner);
+      error->one(FLERR,
+                 "Fix PERI_NEIGH/DG: an atom has {} bonds, more than the {} of the "
+                 "family it mirrored first",
+                 count[i], maxpartner);
     npartner[i] = count[i];
     for (int jj = 0; jj < count[i]; jj++) partner[i][jj] = tags[i][jj];
   }
-}
-
-/* ----------------------------------------------------------------------
-   peri/pmb/rate, and the PERI_NEIGH fix compute damage/atom looks for when there is one
-------------------------------------------------------------------------- */
-
-void PairPeriPMBRateDamageAtom::init_style()
-{
-  PairPeriPMBRate::init_style();
-  if (!modify->get_compute_by_style("^damage/atom$").empty() &&
-      modify->get_fix_by_style("PERI_NEIGH").empty())
-    modify->add_fix("PERI_NEIGH_DG all PERI_NEIGH/DG");
 }

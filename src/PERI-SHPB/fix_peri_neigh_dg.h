@@ -12,17 +12,15 @@
      peri/dg's, copied after every force evaluation, and whose vinter is the volume of the
      family when it was first mirrored; atom migration and restart files are FixPeriNeigh's
      own code;
-   * pair_style peri/pmb/rate is registered as PairPeriPMBRateDamageAtom, which is
-     PairPeriPMBRate plus one step at init: when a compute damage/atom is defined and no
-     PERI_NEIGH fix exists, it adds "fix PERI_NEIGH_DG all PERI_NEIGH/DG" (as peri/pmb adds
-     its PERI_NEIGH). Without compute damage/atom nothing changes.
+   * pair_style peri/pmb/rate (and peri/pmb/rate/compat) adds "fix PERI_NEIGH_DG all
+     PERI_NEIGH/DG" at init when a compute damage/atom is defined and no PERI_NEIGH fix
+     exists (as peri/pmb adds its PERI_NEIGH). Without compute damage/atom nothing changes.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_PERI_NEIGH_DG_H
 #define LMP_FIX_PERI_NEIGH_DG_H
 
 #include "fix_peri_neigh.h"
-#include "pair_peri_pmb_rate.h"
 
 namespace LAMMPS_NS {
 
@@ -40,12 +38,6 @@ class FixPeriNeighDG : public FixPeriNeigh {
   class FixPeriDG *fix_dg;
   void build();
   void mirror();
-};
-
-class PairPeriPMBRateDamageAtom : public PairPeriPMBRate {
- public:
-  PairPeriPMBRateDamageAtom(class LAMMPS *lmp) : PairPeriPMBRate(lmp) {}
-  void init_style() override;
 };
 
 }    // namespace LAMMPS_NS

@@ -343,6 +343,12 @@ void PairPeriPMBRate::init_common(const char *quadrature)
   }
   if (fix_dg->igroup != 0) error->all(FLERR, "Fix peri/dg must be defined for group all");
 
+  // LAMMPS's compute damage/atom reads a PERI_NEIGH fix, which LAMMPS's peri styles create:
+  // add one that mirrors fix peri/dg's family (fix_peri_neigh_dg.h), only when it is needed
+  if (!modify->get_compute_by_style("^damage/atom$").empty() &&
+      modify->get_fix_by_style("PERI_NEIGH").empty())
+    modify->add_fix("PERI_NEIGH_DG all PERI_NEIGH/DG");
+
   neighbor->add_request(this);
 
   // the contact list is short, but bond partners up to the horizon must exist as ghosts

@@ -15,11 +15,9 @@
 
 using namespace LAMMPS_NS;
 
-// PairPeriPMBRate plus the PERI_NEIGH fix that LAMMPS's compute damage/atom needs
-// (fix_peri_neigh_dg.h); unchanged for a deck without that compute
 static Pair *pair_peri_pmb_rate_creator(LAMMPS *lmp)
 {
-  return new PairPeriPMBRateDamageAtom(lmp);
+  return new PairPeriPMBRate(lmp);
 }
 
 static Pair *pair_peri_pmb_rate_compat_creator(LAMMPS *lmp)

@@ -98,7 +98,11 @@ def test_free_end_reflection_and_bar_energy(tmp_path):
     assert np.ptp(energy[in_bar]) <= 1e-8 * energy[in_bar].max()
     # the energy a stress pulse carries (half strain, half kinetic): A/(rho c0) int sigma^2 dt
     assert energy[-1] == pytest.approx(AREA / (RHO_BAR * C0) * amp**2 * dur / 2, rel=1e-3)
-    assert np.all(th["f_inc[2]"] == 0) and np.all(th["f_tra[2]"] == 0)
+    # no contact on either side: the free face never reaches the disc, and the transmitted
+    # face only feels the disc's rest state, whose bonds carry round-off forces (the bond loop
+    # takes 1/r from a reciprocal square root: a stretch of ~1e-16 at rest), 1e-12 of the pulse
+    assert np.all(th["f_inc[2]"] == 0)
+    assert np.max(np.abs(th["f_tra[2]"])) <= 1e-12 * amp * AREA
 
 
 def test_rigid_specimen_reflects_the_incident_wave(tmp_path):
