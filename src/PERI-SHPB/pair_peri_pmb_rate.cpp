@@ -271,6 +271,12 @@ void PairPeriPMBRate::coeff(int narg, char **arg)
     }
   }
 
+  if (!std::isfinite(c_one))
+    error->all(FLERR,
+               "Pair_coeff peri/pmb/rate: the micro-modulus c = {} is not a finite number (from "
+               "youngs or c, and the horizon); check their units",
+               c_one);
+
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
     for (int j = MAX(jlo, i); j <= jhi; j++) {
@@ -342,6 +348,7 @@ void PairPeriPMBRate::init_common(const char *quadrature)
     fix_dg->resolve_quadrature(quadrature);
   }
   if (fix_dg->igroup != 0) error->all(FLERR, "Fix peri/dg must be defined for group all");
+  check_family_unchanged();
 
   // LAMMPS's compute damage/atom reads a PERI_NEIGH fix, which LAMMPS's peri styles create:
   // add one that mirrors fix peri/dg's family (fix_peri_neigh_dg.h), only when it is needed
@@ -355,6 +362,48 @@ void PairPeriPMBRate::init_common(const char *quadrature)
   comm->cutghostuser = MAX(comm->cutghostuser, delta_max + neighbor->skin);
   // coefficients may have changed since the table was built (its layout has not)
   if (table_fix == fix_dg && !table.classes().empty()) set_class_coefficients();
+}
+
+/* ----------------------------------------------------------------------
+   The bond family is built once, from the positions and horizons of the first run, and
+   every later run continues it. Two changes would silently start another body: a new fix
+   peri/dg after the first run (its family would come from the deformed positions, every
+   broken bond healed), and a new horizon (c follows the horizon, the family keeps the old
+   one). Both are refused.
+------------------------------------------------------------------------- */
+
+void PairPeriPMBRate::check_family_unchanged()
+{
+  const int n = atom->ntypes + 1;
+  if (!fix_dg->family_built()) {
+    if (!restart_family_fix.empty())
+      error->all(FLERR,
+                 "Pair style {}: the restart file holds the bond family of fix {}, but no fix "
+                 "peri/dg of that ID restored it; a new family would be built from the "
+                 "deformed positions with every broken bond healed. Define 'fix {} all "
+                 "peri/dg ...' (as before the restart) after read_restart",
+                 force->pair_style, restart_family_fix, restart_family_fix);
+    if (family_seen)
+      error->all(FLERR,
+                 "Pair style {}: the bond family of the earlier runs is gone (fix peri/dg was "
+                 "deleted with unfix); a new one would be built from the deformed positions "
+                 "with every broken bond healed. Keep fix {} for the whole simulation, or "
+                 "start again from a data file",
+                 force->pair_style, fix_dg->id);
+    remember_family_horizon();
+  } else if ((int) family_horizon.size() == n * n) {
+    for (int i = 1; i < n; i++)
+      for (int j = i; j < n; j++)
+        if (setflag[i][j] && family_horizon[i * n + j] > 0.0 &&
+            horizon[i][j] != family_horizon[i * n + j])
+          error->all(FLERR,
+                     "Pair style {}: the horizon of types {} {} is now {:.8g}, but the bond "
+                     "family was built with {:.8g}; the family cannot follow a new horizon. "
+                     "Keep the horizon of the first run, or start again from a data file",
+                     force->pair_style, i, j, horizon[i][j], family_horizon[i * n + j]);
+  }
+  family_seen = true;
+  restart_family_fix.clear();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -579,8 +628,57 @@ void PairPeriPMBRate::compute(int eflag, int vflag)
     }
     break_bonds();
     add_bond_forces();
+    if (update->setupflag) check_time_step();
   }
+  check_finite_forces();
   pvector[0] = (double) nbroken_step;
+}
+
+/* ----------------------------------------------------------------------
+   At every run's set-up: the stable time step of the bonds (Silling & Askari 2005), logged,
+   and a warning when the run's time step exceeds it (the run would blow up: every bond
+   breaks within tens of steps and the box grows without bound)
+------------------------------------------------------------------------- */
+
+void PairPeriPMBRate::check_time_step()
+{
+  std::vector<double> sum(table.nown());
+  PeriShpb::bond_stiffness_sums(table, slot_vol.data(), class_cw.data(), sum.data());
+  const double *density = atom->rmass;
+  const std::vector<int> &atom_of = table.slot_atom();
+  double mine = HUGE_VAL;
+  for (int p = 0; p < table.nown(); p++)
+    mine = MIN(mine, PeriShpb::pmb_stable_time_step(density[atom_of[p]], sum[p]));
+  MPI_Allreduce(&mine, &stable_dt, 1, MPI_DOUBLE, MPI_MIN, world);
+  if (comm->me != 0 || !std::isfinite(stable_dt)) return;
+  const double ratio = update->dt / stable_dt;
+  utils::logmesg(lmp, "{}: stable time step of the bonds {:.6g} (Silling-Askari); timestep {:.6g} "
+                 "is {:.3g} of it\n", force->pair_style, stable_dt, update->dt, ratio);
+  if (ratio > 1.0)
+    error->warning(FLERR,
+                   "Pair style {}: timestep {:.6g} exceeds the stable time step of the bonds "
+                   "{:.6g} ({:.3g} times): the run will blow up; use a timestep of at most "
+                   "{:.6g} (0.2-0.5 of the limit is usual)",
+                   force->pair_style, update->dt, stable_dt, ratio, stable_dt);
+}
+
+// a non-finite force (an unstable or corrupted run) stops the run instead of being integrated
+void PairPeriPMBRate::check_finite_forces()
+{
+  const double *const *f = atom->f;
+  double sum = 0.0;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) sum += f[i][0] + f[i][1] + f[i][2];
+  if (std::isfinite(sum)) return;
+  int bad = 0;
+  while (bad < nlocal && std::isfinite(f[bad][0] + f[bad][1] + f[bad][2])) bad++;
+  const std::string limit = std::isfinite(stable_dt)
+      ? fmt::format("{:.6g} (the stable time step of the bonds {:.6g})", update->dt, stable_dt)
+      : fmt::format("{:.6g}", update->dt);
+  error->one(FLERR,
+             "Pair style {}: the force on atom {} is not finite at step {}; check the timestep "
+             "{}, the positions and the velocities",
+             force->pair_style, bad < nlocal ? atom->tag[bad] : 0, update->ntimestep, limit);
 }
 
 /* ----------------------------------------------------------------------
@@ -636,11 +734,23 @@ void PairPeriPMBRate::bond_pass()
 void PairPeriPMBRate::update_global_criterion()
 {
   const double rate = rate_source->rate();
+  // a rate that is NaN or infinite would give a G_c that no stretch exceeds
+  if (!std::isfinite(rate))
+    error->all(FLERR,
+               "Pair style {}: {} is {} at step {}; the rate must be a finite number "
+               "(in 1/s)",
+               force->pair_style, rate_source->describe(), rate, update->ntimestep);
   const int ntypes = atom->ntypes;
   const auto &classes = table.classes();
   for (size_t k = 0; k < classes.size(); k++) {
     const int it = classes[k].pairtype / ntypes + 1, jt = classes[k].pairtype % ntypes + 1;
-    class_s0[k] = sqrt(s0_sq_per_gc[it][jt] * law(it, jt)(rate));
+    const double gc = law(it, jt)(rate);
+    if (!(gc > 0.0) || !std::isfinite(gc))
+      error->all(FLERR,
+                 "Pair style {}: G_c of types {} {} is {} at the rate {} ({}, step {}); the "
+                 "law must give a positive, finite G_c at every rate the run reaches",
+                 force->pair_style, it, jt, gc, rate, law(it, jt).describe(), update->ntimestep);
+    class_s0[k] = sqrt(s0_sq_per_gc[it][jt] * gc);
   }
   // G_c of each particle: the law of its type at this rate, evaluated once per type; set only
   // when the rate changed (particles that change ranks carry theirs along)
@@ -865,6 +975,9 @@ void PairPeriPMBRate::write_settings_fields(RestartRecord &rec) const
       for (const auto &a : rate_source->arguments()) w.push_back(a);
       return w;
     }());
+  // the fix that holds the bond family, if it has one: the run after read_restart needs it
+  if (fix_dg && family_seen && fix_dg->family_built())
+    rec.add("family_fix", std::vector<double>{}, {fix_dg->id});
 }
 
 void PairPeriPMBRate::read_settings_fields(const RestartRecord &rec)
@@ -873,6 +986,8 @@ void PairPeriPMBRate::read_settings_fields(const RestartRecord &rec)
   contact_factor = rec.number("contact");
   spacing_user = rec.number("spacing_user");
   spacing_restart = rec.number("spacing");
+  if (const RestartRecord::Field *f = rec.find("family_fix"))
+    if (!f->words.empty()) restart_family_fix = f->words[0];
   if (const RestartRecord::Field *f = rec.find("rate")) {
     if (f->words.empty())
       error->all(FLERR, "Pair style {}: empty rate record in the restart file", force->pair_style);
@@ -970,10 +1085,21 @@ void PairPeriPMBRate::read_restart(FILE *fp)
   int first = 0;
   if (!read_record(fp, rec, first)) {
     read_old_restart(fp, first);
-    return;
+  } else {
+    read_settings_fields(rec);
+    read_coefficients(rec);
   }
-  read_settings_fields(rec);
-  read_coefficients(rec);
+  remember_family_horizon();
+}
+
+// the horizons of a restart file are those its family was built with
+void PairPeriPMBRate::remember_family_horizon()
+{
+  const int n = atom->ntypes + 1;
+  family_horizon.assign((size_t) n * n, 0.0);
+  for (int i = 1; i < n; i++)
+    for (int j = i; j < n; j++)
+      if (setflag[i][j]) family_horizon[i * n + j] = horizon[i][j];
 }
 
 /* ----------------------------------------------------------------------

@@ -113,6 +113,14 @@ class PairPeriPMBRate : public Pair {
   bool ev_in_loop;
   PeriShpb::BondEnergy loop_ev;
   void break_bonds();
+  bool family_seen = false;              // a run of this pair style has used fix_dg's family
+  std::vector<double> family_horizon;    // (ntypes+1)^2: the horizons the family was built with
+  void check_family_unchanged();
+  void remember_family_horizon();
+  std::string restart_family_fix;    // read_restart: the ID of the fix that held the family
+  double stable_dt = HUGE_VAL;    // of the bonds, at the last run's set-up
+  void check_time_step();
+  void check_finite_forces();
   template <int EVFLAG, int SYMMETRIC> void compute_contact();
 
   // what the two styles do differently: their coefficients, criterion and restart fields

@@ -220,4 +220,5 @@ void PairPeriPMBRateCompat::read_restart(FILE *fp)
     error->all(FLERR, "Pair style peri/pmb/rate/compat: the restart file holds no record of it");
   read_settings_fields(rec);
   read_coefficients(rec);
+  remember_family_horizon();
 }

@@ -389,6 +389,33 @@ void bond_energy_loop(const BondTable &table, const BondSlots &a, const double *
       }
 }
 
+/* ----------------------------------------------------------------------
+   Per owned slot, the sum over its intact bonds of V_j c w G / r0: the stiffness that bounds
+   the stable time step (pmb_stable_time_step). A bond between two owned particles is stored
+   once and counts at both ends; a bond to a ghost counts at the owned end (the ghost's owner
+   counts it from its side). sum: table.nown() entries, overwritten.
+------------------------------------------------------------------------- */
+
+inline void bond_stiffness_sums(const BondTable &table, const double *vol, const double *cw,
+                                double *sum)
+{
+  constexpr int W = simd::WIDTH;
+  const auto &cols = table.columns();
+  const double *factor = table.corrected() ? table.factor().data() : nullptr;
+  const int nown = table.nown();
+  for (int p = 0; p < nown; p++) sum[p] = 0.0;
+  for (const BondTable::Chunk &ch : table.chunks())
+    for (int c = ch.col_begin; c < ch.col_end; c++)
+      for (int l = 0; l < W; l++) {
+        if (!(cols[c].mask & (1u << l))) continue;
+        const int pi = ch.first + l, pj = table.partner(c, l);
+        const double k = cw[cols[c].cls] * (factor ? factor[(size_t) c * W + l] : 1.0) /
+            table.r0(c, l);
+        sum[pi] += k * vol[pj];
+        if (pj < nown) sum[pj] += k * vol[pi];
+      }
+}
+
 }    // namespace PeriShpb
 
 #endif

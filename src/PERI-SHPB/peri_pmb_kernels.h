@@ -88,6 +88,15 @@ inline double smooth_rate(double previous, double instantaneous, double dt, doub
   return previous + (1.0 - std::exp(-dt / tau)) * (instantaneous - previous);
 }
 
+// Stable time step of the explicit (velocity-Verlet) integration at one point, Silling &
+// Askari (2005): dt < sqrt(2 rho_i / sum_j V_j C_ij), with C_ij = c_ij / |xi_ij| the bond's
+// spring constant per unit volume squared (stiffness_sum = sum_j V_j c_ij / |xi_ij|).
+// Infinite for a point without bonds.
+inline double pmb_stable_time_step(double density, double stiffness_sum)
+{
+  return stiffness_sum > 0.0 ? std::sqrt(2.0 * density / stiffness_sum) : HUGE_VAL;
+}
+
 // Bond micro-potential of Eq 3.3: w = c s^2 |xi| / 2 (energy per unit volume squared).
 inline double pmb_bond_energy(double micro_modulus, double stretch, double r0)
 {

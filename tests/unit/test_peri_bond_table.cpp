@@ -525,3 +525,54 @@ TEST(BondLoop, EnergyAndVirialInTheLoop)
   for (double v : virial) vmax = std::max(vmax, std::fabs(v));
   for (int k = 0; k < 6; k++) EXPECT_NEAR(ev.virial[k], virial[k], 1e-12 * vmax) << k;
 }
+
+TEST(StableTimeStep, StiffnessSumsAreEachBondCountedAtItsOwnedEnds)
+{
+  // irregular set, ghosts, micro-modulus factors: the table's sums against the bond list
+  for (bool corrected : {false, true}) {
+    const Body b = make_body(12, 9, 8, 3.0001, 0.4, 3e-3, 0.66, corrected);
+    BondTable t;
+    t.build(input_of(b).in);
+    Slots s(t, b);
+    const std::vector<double> cw = class_cw(t);
+    std::vector<double> sum(t.nown());
+    bond_stiffness_sums(t, s.vol.data(), cw.data(), sum.data());
+    double worst = 0.0;
+    for (int p = 0; p < t.nown(); p++) {
+      const int i = t.slot_atom()[p];
+      double expect = 0.0;
+      for (int k = b.start[i]; k < b.start[i + 1]; k++)
+        expect += C * b.weight[k] * b.factor[k] * b.vol[b.partner[k]] / b.r0[k];
+      ASSERT_GT(expect, 0.0);
+      worst = std::max(worst, std::fabs(sum[p] - expect) / expect);
+    }
+    EXPECT_LT(worst, 1e-12);
+  }
+}
+
+TEST(StableTimeStep, ContinuumLimitOfThePMBBody)
+{
+  // An interior point of a simple cubic lattice with m = delta / h = 6, c of the 3d PMB
+  // (nu = 1/4): sum_j V_j c / |xi| tends to c 2 pi delta^2 = 24 E / delta^2, so the stable
+  // step tends to delta / (c0 sqrt(12)) = 0.289 m h / c0 (0.87 h / c0 at m = 3)
+  const double E = 500e9, rho = 4750.0, h = 1e-4, m = 6.0, delta = m * h;
+  const double c = micro_modulus_3d(E, delta);
+  EXPECT_NEAR(c * 2.0 * M_PI * delta * delta, 24.0 * E / (delta * delta), 1e-9 * 24.0 * E /
+              (delta * delta));
+  double sum = 0.0;
+  const int reach = (int) m;
+  for (int i = -reach; i <= reach; i++)
+    for (int j = -reach; j <= reach; j++)
+      for (int k = -reach; k <= reach; k++) {
+        const double r = h * std::sqrt((double) (i * i + j * j + k * k));
+        if (r == 0.0 || r > delta) continue;
+        sum += c * h * h * h / r;
+      }
+  const double dt = pmb_stable_time_step(rho, sum);
+  const double continuum = delta / (std::sqrt(E / rho) * std::sqrt(12.0));
+  // the lattice sum of 1/r over the sphere is within a few per cent of the integral
+  EXPECT_NEAR(dt / continuum, 1.0, 0.05);
+  // the exact relation, and a point without bonds
+  EXPECT_DOUBLE_EQ(pmb_stable_time_step(rho, 8.0 * rho), 0.5);
+  EXPECT_TRUE(std::isinf(pmb_stable_time_step(rho, 0.0)));
+}

@@ -1,0 +1,173 @@
+"""No silent wrong answers from peri/pmb/rate (issue 17, items 2, 3 and 5): a rate variable
+that turns NaN or infinite, a time step beyond the stability limit, a non-finite force, a
+bond family deleted between runs and a new horizon after the first run are each refused or
+warned about with a message that says what to do, on 1 and 2 ranks."""
+
+import math
+import re
+
+import pytest
+
+from lmprun import run, run_ok
+
+DX = 1e-4
+C0 = math.sqrt(500e9 / 4750.0)
+# the stable time step of the bonds of a simple cubic lattice at m = 3 (Silling & Askari
+# 2005): 0.8636 dx / c0 (tests/unit/test_peri_bond_table.cpp, StableTimeStep)
+LIMIT = 0.8636 * DX / C0
+
+BLOCK = """
+units           si
+boundary        s s s
+atom_style      peri
+atom_modify     map array
+lattice         sc {dx}
+region          box block 0 10 0 8 0 8
+create_box      1 box
+create_atoms    1 box
+set             group all density 4750
+set             group all volume {vol!r}
+pair_style      peri/pmb/rate {rate}
+pair_coeff      * * youngs 500e9 horizon {delta!r} gc linear 27.13 43.80
+neighbor        3e-5 bin
+fix             PD all peri/dg
+fix             1 all nve
+velocity        all set 0.0 0.0 0.0
+variable        vx atom 2.0*(x-5*{dx})/(10*{dx})
+velocity        all set v_vx NULL NULL units box
+timestep        {dt!r}
+thermo          10
+"""
+
+
+def block(rate="rate constant 10", dt=0.2 * DX / C0, delta=3.0001 * DX):
+    return BLOCK.format(dx=DX, vol=DX**3, rate=rate, delta=delta, dt=dt)
+
+
+def failure(deck, tmp_path, np=1):
+    result = run(deck, tmp_path, np=np)
+    assert result.returncode != 0 or result.error, "the run should have stopped"
+    return result.error or result.stdout
+
+
+@pytest.mark.parametrize("np", [1, 2])
+def test_the_stable_time_step_is_logged_and_a_larger_one_warned_about(tmp_path, np):
+    ok = run_ok(block() + "run 20\n", tmp_path / "ok", np=np)
+    line = re.search(r"stable time step of the bonds (\S+) \(Silling-Askari\); timestep (\S+) "
+                     r"is (\S+) of it", ok.log)
+    assert line, "the set-up logs the stable time step"
+    assert float(line.group(1)) == pytest.approx(LIMIT, rel=2e-3)
+    assert float(line.group(3)) == pytest.approx(0.2 / 0.8636, rel=2e-3)
+    assert "exceeds the stable time step" not in ok.log + ok.stdout
+    # three times the limit: warned at set-up, before the first step
+    big = run(block(dt=3 * LIMIT) + "run 5\n", tmp_path / "big", np=np)
+    warning = [l for l in (big.log + big.stdout).splitlines() if "WARNING" in l]
+    assert any("exceeds the stable time step of the bonds" in l and "(3 times)" in l
+               for l in warning), warning
+
+
+def test_a_non_finite_force_stops_the_run(tmp_path):
+    # an atom thrown out at 1e300 m/s is 1e291 m away after one step: finite coordinates,
+    # but r^2 overflows and its bonds' forces are infinite. (Neighbor lists are not rebuilt
+    # at step 1 here, so that LAMMPS's own box checks do not stop the run first.)
+    deck = block() + """
+neigh_modify    every 100 delay 0 check no
+group           one id 1
+velocity        one set 1e300 0 0 units box
+run             5
+"""
+    message = failure(deck, tmp_path)
+    assert "the force on atom" in message and "is not finite at step 1" in message
+    assert "check the timestep" in message
+
+
+def test_a_micro_modulus_that_overflows_is_refused(tmp_path):
+    deck = block().replace("youngs 500e9", "youngs 1e305") + "run 1\n"
+    assert "the micro-modulus c = inf is not a finite number" in failure(deck, tmp_path)
+
+
+@pytest.mark.parametrize("value", ["1e308*10", "1e308*10-1e308*10"])
+def test_a_rate_variable_that_is_not_finite_stops_the_run(tmp_path, value):
+    deck = block(rate="rate v_r") + f"""
+variable        r equal "ternary(step>=3, {value}, 5)"
+run             10
+"""
+    message = failure(deck, tmp_path)
+    assert re.search(r"rate v_r is -?(inf|nan) at step 3; the rate must be a finite number",
+                     message, re.I), message
+
+
+def test_a_law_that_overflows_at_the_rate_stops_the_run(tmp_path):
+    # the power law at 1e200 1/s: 500 (1 + (1e200)^2) overflows
+    deck = block(rate="rate v_r").replace("gc linear 27.13 43.80", "gc power 500 1 2") + """
+variable        r equal "ternary(step>=2, 1e200, 5)"
+run             5
+"""
+    message = failure(deck, tmp_path)
+    assert "G_c of types 1 1 is inf at the rate 1e+200" in message
+    assert "the law must give a positive, finite G_c" in message
+
+
+@pytest.mark.parametrize("np", [1, 2])
+def test_unfix_of_the_family_between_runs_is_refused(tmp_path, np):
+    deck = block() + "run 20\nunfix PD\nrun 20\n"
+    message = failure(deck, tmp_path, np=np)
+    assert "the bond family of the earlier runs is gone" in message
+    assert "every broken bond healed" in message
+
+
+def test_the_automatic_family_cannot_be_replaced_either(tmp_path):
+    deck = block().replace("fix             PD all peri/dg\n", "") + (
+        "run 10\nunfix PERI_DG\nrun 10\n")
+    assert "the bond family of the earlier runs is gone" in failure(deck, tmp_path)
+
+
+def test_a_new_horizon_after_the_first_run_is_refused(tmp_path):
+    deck = block() + """
+run             10
+pair_coeff      * * youngs 500e9 horizon 4.0001e-4 gc linear 27.13 43.80
+run             10
+"""
+    message = failure(deck, tmp_path)
+    assert "the bond family was built with 0.00030001" in message
+    assert "is now 0.00040001" in message
+
+
+def test_new_coefficients_with_the_same_horizon_continue(tmp_path):
+    # a new modulus or law at the same horizon is a legitimate change between runs
+    deck = block() + """
+run             10
+pair_coeff      * * youngs 400e9 horizon 3.0001e-4 gc constant 500
+run             10
+"""
+    result = run_ok(deck, tmp_path)
+    assert result.thermo(1)["Step"][-1] == 20
+
+
+def test_a_new_horizon_after_a_restart_is_refused(tmp_path):
+    run_ok(block() + "run 10\nwrite_restart block.restart\n", tmp_path)
+    again = """
+read_restart    block.restart
+pair_coeff      * * youngs 500e9 horizon 4.0001e-4 gc linear 27.13 43.80
+neighbor        3e-5 bin
+fix             PD all peri/dg
+fix             1 all nve
+run             10
+"""
+    result = run(again, tmp_path, name="in.again")
+    assert "the bond family was built with 0.00030001" in (result.error or result.stdout)
+    same = again.replace("4.0001e-4", "3.0001e-4")
+    assert run_ok(same, tmp_path, name="in.same").thermo()["Step"][-1] == 20
+
+
+def test_a_restart_without_the_family_fix_is_refused(tmp_path):
+    run_ok(block() + "run 10\nwrite_restart block.restart\n", tmp_path)
+    again = """
+read_restart    block.restart
+neighbor        3e-5 bin
+fix             1 all nve
+run             10
+"""
+    message = run(again, tmp_path, name="in.again").error
+    assert "the restart file holds the bond family of fix PD" in message
+    assert "Define 'fix PD all peri/dg ...'" in message
