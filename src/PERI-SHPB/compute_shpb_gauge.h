@@ -30,9 +30,9 @@ class ComputeShpbGauge : public Compute {
 
  protected:
   PeriShpb::GaugeGeometry geom;
-  int center_user;    // 1 if 'center' was given, else the group's centroid of x0
-  int width_user;     // 1 if 'width' was given, else cbrt(mean particle volume)
-  int read_at_ends;   // 1: displacements read at the gauge ends (reading ends)
+  int center_user;     // 1 if 'center' was given, else the group's centroid of x0
+  int width_user;      // 1 if 'width' was given, else cbrt(mean particle volume)
+  int read_at_ends;    // 1: displacements read at the gauge ends (reading ends)
 
   void measure(PeriShpb::GaugeSums &);
   void check_slabs(const PeriShpb::GaugeSums &);

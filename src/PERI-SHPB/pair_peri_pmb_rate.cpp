@@ -46,8 +46,8 @@ PairPeriPMBRate::PairPeriPMBRate(LAMMPS *_lmp) :
     Pair(_lmp), thickness(0.0), contact_factor(DEFAULT_CONTACT_FACTOR), spacing_user(0.0),
     spacing(0.0), spacing_restart(0.0), contact_symmetric(false), compat_flag(0),
     micro_modulus(nullptr), horizon(nullptr), cut_contact(nullptr), s0_sq_per_gc(nullptr),
-    fix_dg(nullptr), table_fix(nullptr), table_version(-1), table_nlocal(-1), nbroken_step(0), rates_ready(false),
-    ev_in_loop(false), points_rate(0.0), points_nlocal(-1)
+    fix_dg(nullptr), table_fix(nullptr), table_version(-1), table_nlocal(-1), nbroken_step(0),
+    rates_ready(false), ev_in_loop(false), points_rate(0.0), points_nlocal(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -652,8 +652,10 @@ void PairPeriPMBRate::check_time_step()
   MPI_Allreduce(&mine, &stable_dt, 1, MPI_DOUBLE, MPI_MIN, world);
   if (comm->me != 0 || !std::isfinite(stable_dt)) return;
   const double ratio = update->dt / stable_dt;
-  utils::logmesg(lmp, "{}: stable time step of the bonds {:.6g} (Silling-Askari); timestep {:.6g} "
-                 "is {:.3g} of it\n", force->pair_style, stable_dt, update->dt, ratio);
+  utils::logmesg(lmp,
+                 "{}: stable time step of the bonds {:.6g} (Silling-Askari); timestep {:.6g} "
+                 "is {:.3g} of it\n",
+                 force->pair_style, stable_dt, update->dt, ratio);
   if (ratio > 1.0)
     error->warning(FLERR,
                    "Pair style {}: timestep {:.6g} exceeds the stable time step of the bonds "

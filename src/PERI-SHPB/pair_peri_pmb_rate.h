@@ -103,11 +103,15 @@ class PairPeriPMBRate : public Pair {
                           slot_fx.data(), slot_fy.data(), slot_fz.data()};
     const double *cw = class_cw.data();
     if (ev_in_loop) {
-      if (table.corrected()) PeriShpb::bond_loop<true, true>(table, s, cw, criterion, broken, &loop_ev);
-      else PeriShpb::bond_loop<false, true>(table, s, cw, criterion, broken, &loop_ev);
+      if (table.corrected())
+        PeriShpb::bond_loop<true, true>(table, s, cw, criterion, broken, &loop_ev);
+      else
+        PeriShpb::bond_loop<false, true>(table, s, cw, criterion, broken, &loop_ev);
     } else {
-      if (table.corrected()) PeriShpb::bond_loop<true>(table, s, cw, criterion, broken);
-      else PeriShpb::bond_loop<false>(table, s, cw, criterion, broken);
+      if (table.corrected())
+        PeriShpb::bond_loop<true>(table, s, cw, criterion, broken);
+      else
+        PeriShpb::bond_loop<false>(table, s, cw, criterion, broken);
     }
   }
   bool ev_in_loop;
@@ -118,7 +122,7 @@ class PairPeriPMBRate : public Pair {
   void check_family_unchanged();
   void remember_family_horizon();
   std::string restart_family_fix;    // read_restart: the ID of the fix that held the family
-  double stable_dt = HUGE_VAL;    // of the bonds, at the last run's set-up
+  double stable_dt = HUGE_VAL;       // of the bonds, at the last run's set-up
   void check_time_step();
   void check_finite_forces();
   template <int EVFLAG, int SYMMETRIC> void compute_contact();

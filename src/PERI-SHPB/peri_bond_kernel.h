@@ -219,7 +219,8 @@ template <bool CORRECTED, class Access> struct ColumnWork {
 
   PERI_SHPB_ALWAYS_INLINE ColumnWork(const BondLoopData &d, int c_, const Access &j_,
                                      const simd::Vec (&xi)[4]) :
-      j(j_), c(c_), cls(d.cols[c_].cls)
+      j(j_),
+      c(c_), cls(d.cols[c_].cls)
   {
     using simd::Vec;
     constexpr int W = simd::WIDTH;
@@ -248,9 +249,10 @@ template <bool CORRECTED, class Access> struct ColumnWork {
 
   // EV: ev[0] accumulates the energy, ev[1..6] the virial (see BondEnergy)
   template <bool EV, class Criterion>
-  PERI_SHPB_ALWAYS_INLINE void finish(const BondLoopData &d, const simd::Vec (&xi)[4], simd::Vec (&fi)[3],
-              simd::Vec (&ev)[7], typename Criterion::Lanes &lanes, const Criterion &criterion,
-              int first, std::vector<BrokenLanes> &broken) const
+  PERI_SHPB_ALWAYS_INLINE void finish(const BondLoopData &d, const simd::Vec (&xi)[4],
+                                      simd::Vec (&fi)[3], simd::Vec (&ev)[7],
+                                      typename Criterion::Lanes &lanes, const Criterion &criterion,
+                                      int first, std::vector<BrokenLanes> &broken) const
   {
     using simd::Vec;
     const Vec vj = j.load(d.vol);
@@ -334,8 +336,8 @@ void bond_loop(const BondTable &table, const BondSlots &a, const double *cw,
       if (!(c0.kind & BondTable::GATHER) && !(c1.kind & BondTable::GATHER)) {
         const ColumnWork<CORRECTED, Contiguous> w0(d, c, Contiguous{Mask::from_bits(c0.mask), c0.j},
                                                    xi);
-        const ColumnWork<CORRECTED, Contiguous> w1(
-            d, c + 1, Contiguous{Mask::from_bits(c1.mask), c1.j}, xi);
+        const ColumnWork<CORRECTED, Contiguous> w1(d, c + 1,
+                                                   Contiguous{Mask::from_bits(c1.mask), c1.j}, xi);
         w0.template finish<EV>(d, xi, fi, acc, st, crit, p, broken);
         w1.template finish<EV>(d, xi, fi, acc, st, crit, p, broken);
       } else {
@@ -409,8 +411,8 @@ inline void bond_stiffness_sums(const BondTable &table, const double *vol, const
       for (int l = 0; l < W; l++) {
         if (!(cols[c].mask & (1u << l))) continue;
         const int pi = ch.first + l, pj = table.partner(c, l);
-        const double k = cw[cols[c].cls] * (factor ? factor[(size_t) c * W + l] : 1.0) /
-            table.r0(c, l);
+        const double k =
+            cw[cols[c].cls] * (factor ? factor[(size_t) c * W + l] : 1.0) / table.r0(c, l);
         sum[pi] += k * vol[pj];
         if (pj < nown) sum[pj] += k * vol[pi];
       }

@@ -42,10 +42,10 @@ namespace PeriShpb {
 
 // the bonds of the particles one rank owns, as the caller hands them to the builder
 struct BondTableInput {
-  int nown = 0;                  // owned particles are local indices 0 .. nown-1
-  int nall = 0;                  // owned and ghost particles
-  const double *x = nullptr;     // 3 * nall positions (spatial order and bond offsets)
-  double spacing = 1.0;          // particle spacing: rows and offsets are rounded with it
+  int nown = 0;                 // owned particles are local indices 0 .. nown-1
+  int nall = 0;                 // owned and ghost particles
+  const double *x = nullptr;    // 3 * nall positions (spatial order and bond offsets)
+  double spacing = 1.0;         // particle spacing: rows and offsets are rounded with it
   // CSR over owned particles (start has nown + 1 entries): every intact bond of particle i,
   // owned-owned bonds listed at both ends (the builder keeps one): the partner's local index
   // (the right periodic image), and the bond's slot in i's rows of the arrays below

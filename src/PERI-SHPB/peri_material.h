@@ -21,10 +21,10 @@ namespace PeriShpb {
 
 struct PeriMaterial {
   std::string name;
-  double density = 0.0;      // informational: LAMMPS takes it from "set density"
-  double youngs = 0.0;       // Young's modulus
-  double poisson = 0.25;     // informational: bond-based PMB fixes it at 1/4 in 3D
-  double kic = 0.0;          // fracture toughness, informational unless no gc law is given
+  double density = 0.0;     // informational: LAMMPS takes it from "set density"
+  double youngs = 0.0;      // Young's modulus
+  double poisson = 0.25;    // informational: bond-based PMB fixes it at 1/4 in 3D
+  double kic = 0.0;         // fracture toughness, informational unless no gc law is given
   bool has_gc_law = false;
   GcLaw gc_law;
 };

@@ -38,17 +38,22 @@ void BarProperties::validate() const
 
 bool set_bar_property(BarProperties &bar, const std::string &key, double value)
 {
-  if (key == "length") bar.length = value;
-  else if (key == "diameter") bar.diameter = value;
-  else if (key == "density") bar.density = value;
-  else if (key == "youngs") bar.youngs = value;
-  else if (key == "poisson") bar.poisson = value;
-  else return false;
+  if (key == "length")
+    bar.length = value;
+  else if (key == "diameter")
+    bar.diameter = value;
+  else if (key == "density")
+    bar.density = value;
+  else if (key == "youngs")
+    bar.youngs = value;
+  else if (key == "poisson")
+    bar.poisson = value;
+  else
+    return false;
   return true;
 }
 
-BarProperties parse_bar_properties(const std::vector<std::string> &words,
-                                   const BarProperties &base)
+BarProperties parse_bar_properties(const std::vector<std::string> &words, const BarProperties &base)
 {
   if (words.empty()) throw std::invalid_argument("empty bar line");
   BarProperties bar = base;
