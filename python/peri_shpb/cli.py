@@ -219,14 +219,25 @@ def run_synth(args) -> int:
 # --------------------------------------------------------------------------- simulate
 
 
+def resolution_type(text: str) -> str:
+    """argparse type of --resolution: a name or a spacing in m, refused with the reason."""
+    from .simulate import spacing
+
+    try:
+        spacing(text)
+    except PeriShpbError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+    return text
+
+
 def add_resolution_option(parser, default: str):
     """--resolution, the same names and spacings for every command that runs LAMMPS."""
     from .simulate import RESOLUTIONS
 
-    parser.add_argument("--resolution", choices=list(RESOLUTIONS), default=default,
+    parser.add_argument("--resolution", type=resolution_type, default=default,
                         help="particle spacing: " + ", ".join(
                             f"{k} {v * 1e3:g} mm" for k, v in RESOLUTIONS.items())
-                        + f" (default: {default})")
+                        + f", or a spacing in m (default: {default})")
 
 
 def add_discretisation_options(parser):
@@ -338,8 +349,7 @@ def add_study_command(subparsers):
     parser.add_argument("--jobs", type=int,
                         help="LAMMPS runs at a time (default: cores / ranks)")
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
-    from .simulate import RESOLUTIONS
-    parser.add_argument("--diagnose", choices=list(RESOLUTIONS), metavar="RESOLUTION",
+    parser.add_argument("--diagnose", type=resolution_type, metavar="RESOLUTION",
                         help="then diagnose the same tests at this resolution (bin/peri-shpb "
                              "diagnose, into DIR/diagnosis) and add its result to the report")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")

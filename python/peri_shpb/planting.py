@@ -19,7 +19,7 @@ import numpy as np
 from .data import load_test, write_test
 from .errors import PeriShpbError
 from .reduce import reduce_test
-from .simulate import BASELINE_MATERIAL, RESOLUTIONS, run_once, simulate, spacing
+from .simulate import BASELINE_MATERIAL, run_once, simulate, spacing
 
 
 def add_lab_noise(test, noise: float, seed: int):
@@ -56,7 +56,7 @@ def plant(destination: Path, rate: float, effects: dict, noise: float = 0.01, se
             # gauge then measures, as diagnose will read it (two passes are within 1%)
             law_rate = rate
             for attempt in range(3):
-                result = run_once(amplitude, RESOLUTIONS[resolution], law_rate,
+                result = run_once(amplitude, spacing(resolution), law_rate,
                                   work / f"run{attempt}", nranks, duration, tmax, material, True,
                                   effects)
                 measured = result.summary["strain_rate_per_s"]

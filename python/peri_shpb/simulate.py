@@ -92,11 +92,27 @@ def discretisation_tag(resolution: str, horizon: float | None, contact: str) -> 
     return tag
 
 
+# a spacing given as a number (in m) must lie within these: a 10 mm disc with 5 to 200
+# particles across
+SPACING_LIMITS_M = (5e-5, 2e-3)
+
+
 def spacing(resolution: str) -> float:
-    """The particle spacing of a resolution name, or a clear error."""
-    if resolution not in RESOLUTIONS:
-        raise PeriShpbError(f"unknown resolution '{resolution}': use {', '.join(RESOLUTIONS)}")
-    return RESOLUTIONS[resolution]
+    """The particle spacing of a resolution: one of the names of RESOLUTIONS, or a spacing in
+    metres (e.g. '2.4e-4', for a convergence study at a fixed horizon); a clear error
+    otherwise."""
+    if resolution in RESOLUTIONS:
+        return RESOLUTIONS[resolution]
+    try:
+        value = float(resolution)
+    except (TypeError, ValueError):
+        raise PeriShpbError(f"unknown resolution '{resolution}': use {', '.join(RESOLUTIONS)} "
+                            "or a particle spacing in m") from None
+    low, high = SPACING_LIMITS_M
+    if not low <= value <= high:
+        raise PeriShpbError(f"resolution {resolution}: a particle spacing in m must lie between "
+                            f"{low:g} and {high:g} (a spacing in mm given for m?)")
+    return value
 
 
 def log_counts(log: str) -> tuple[int, int]:

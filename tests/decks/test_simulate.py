@@ -43,7 +43,8 @@ def test_simulate_reaches_the_target_rate_and_reduces_like_a_lab_test(tmp_path):
 
 def test_simulate_rejects_bad_arguments(tmp_path):
     for args, text in ((["--rate", "-3"], "must be positive"),
-                       (["--rate", "10", "--resolution", "huge"], "invalid choice")):
+                       (["--rate", "10", "--resolution", "huge"], "unknown resolution 'huge'"),
+                       (["--rate", "10", "--resolution", "0.3"], "a spacing in mm given for m?")):
         proc = subprocess.run([str(ROOT / "bin" / "peri-shpb"), "simulate", *args, "--out",
                                str(tmp_path / "x")], env=ENV, capture_output=True, text=True)
         assert proc.returncode == 2

@@ -1,6 +1,8 @@
 """--horizon and --contact: the discretisation besides the spacing, checked before any run,
 and the run directories that keep discretisations apart (issue 12)."""
 
+import re
+
 import pytest
 
 from peri_shpb import cli
@@ -52,3 +54,23 @@ def test_cli_refuses_an_unknown_contact(capsys):
         cli.main(["simulate", "--rate", "13.48", "--out", "x", "--contact", "glue"])
     assert stop.value.code == 2
     assert "invalid choice: 'glue'" in capsys.readouterr().err
+
+
+def test_a_resolution_is_a_name_or_a_spacing_in_metres():
+    from peri_shpb.errors import PeriShpbError
+    from peri_shpb.simulate import RESOLUTIONS, spacing
+
+    assert spacing("medium") == RESOLUTIONS["medium"]
+    # a convergence study at a fixed horizon needs spacings between the names (m = 5 at 1.2 mm)
+    assert spacing("2.4e-4") == 2.4e-4
+    for bad, message in (("0.24", "a spacing in mm given for m?"), ("1e-6", "between"),
+                         ("nan", "between"), ("fine-ish", "unknown resolution 'fine-ish'")):
+        with pytest.raises(PeriShpbError, match=re.escape(message)):
+            spacing(bad)
+
+
+def test_cli_takes_a_spacing_as_resolution_and_refuses_a_bad_one(capsys):
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["simulate", "--rate", "13.48", "--out", "x", "--resolution", "0.24"])
+    assert stop.value.code == 2
+    assert "a spacing in mm given for m?" in capsys.readouterr().err
