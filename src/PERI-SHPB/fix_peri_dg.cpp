@@ -34,7 +34,9 @@ using namespace FixConst;
 // per-atom restart/exchange record: npartner, then (tag, r0, weight, modulus factor) per
 // partner, then family_volume, intact_volume, nintact, strain_rate, gc, g_x, g_y, g_z
 static constexpr int PER_PARTNER = 4;
-static constexpr int PER_ATOM = 8;
+static constexpr int PER_ATOM = 12;
+// per-atom restart records of files written before broken_force_ was kept: 4 fewer
+static constexpr int PER_ATOM_OLD = 8;
 static constexpr int NOUTPUT = 8;
 
 // the sheet thickness of a 2d model as the pair style knows it (1 when it has none)
@@ -51,8 +53,8 @@ FixPeriDG::FixPeriDG(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), first(1), version(0), maxpartner(1), npartner(nullptr), partner(nullptr),
     r0(nullptr), weight(nullptr), modulus_factor(nullptr), point_factor(nullptr),
     family_volume(nullptr), intact_volume(nullptr), nintact(nullptr), strain_rate(nullptr),
-    gc(nullptr), output(nullptr), list(nullptr), forward_array(nullptr), forward_ncol(0),
-    forward_gc(false)
+    gc(nullptr), broken_force_(nullptr), broken_step_(-1), any_broken_(false), output(nullptr),
+    list(nullptr), forward_array(nullptr), forward_ncol(0), forward_gc(false)
 {
   if (!atom->peri_flag)
     error->all(FLERR, "Fix peri/dg requires atom_style peri (it needs per-atom volumes)");
@@ -157,6 +159,7 @@ FixPeriDG::~FixPeriDG()
   memory->destroy(nintact);
   memory->destroy(strain_rate);
   memory->destroy(gc);
+  memory->destroy(broken_force_);
   memory->destroy(output);
 }
 
@@ -487,6 +490,7 @@ void FixPeriDG::grow_arrays(int nmax)
   array_atom = output;
   memory->grow(strain_rate, nmax, "peri/dg:strain_rate");
   memory->grow(gc, nmax, "peri/dg:gc");
+  memory->grow(broken_force_, nmax, 4, "peri/dg:broken_force");
 }
 
 // particles created after the family was built have no bonds
@@ -496,6 +500,7 @@ void FixPeriDG::set_arrays(int i)
   family_volume[i] = intact_volume[i] = nintact[i] = 0.0;
   strain_rate[i] = gc[i] = 0.0;
   point_factor[i][0] = point_factor[i][1] = point_factor[i][2] = 1.0;
+  for (int d = 0; d < 4; d++) broken_force_[i][d] = 0.0;
   fill_row(i);
 }
 
@@ -515,6 +520,7 @@ void FixPeriDG::copy_arrays(int i, int j, int /*delflag*/)
   nintact[j] = nintact[i];
   strain_rate[j] = strain_rate[i];
   gc[j] = gc[i];
+  for (int d = 0; d < 4; d++) broken_force_[j][d] = broken_force_[i][d];
 }
 
 // broken bonds travel too: damage, restarts and the broken-bond count need them
@@ -534,10 +540,17 @@ int FixPeriDG::pack_exchange(int i, double *buf)
   buf[m++] = strain_rate[i];
   buf[m++] = gc[i];
   for (int d = 0; d < 3; d++) buf[m++] = point_factor[i][d];
+  for (int d = 0; d < 4; d++) buf[m++] = broken_force_[i][d];
   return m;
 }
 
 int FixPeriDG::unpack_exchange(int nlocal, double *buf)
+{
+  return unpack_atom(nlocal, buf, true);
+}
+
+// with_broken: the record holds broken_force_ (all but restart files of older builds)
+int FixPeriDG::unpack_atom(int nlocal, const double *buf, bool with_broken)
 {
   int m = 0;
   npartner[nlocal] = static_cast<int>(buf[m++]);
@@ -553,6 +566,8 @@ int FixPeriDG::unpack_exchange(int nlocal, double *buf)
   strain_rate[nlocal] = buf[m++];
   gc[nlocal] = buf[m++];
   for (int d = 0; d < 3; d++) point_factor[nlocal][d] = buf[m++];
+  for (int d = 0; d < 4; d++) broken_force_[nlocal][d] = with_broken ? buf[m++] : 0.0;
+  if (with_broken) any_broken_ = true;
   fill_row(nlocal);
   return m;
 }
@@ -569,6 +584,7 @@ void FixPeriDG::write_restart(FILE *fp)
   rec.add("maxpartner", (double) maxpartner);
   rec.add("quadrature", quadrature.coefficients, {quadrature.name});
   rec.add("correction", std::vector<double>{}, {correction_name_});
+  rec.add("broken_step", (double) broken_step_);
   const std::string bytes = rec.serialise();
   int size = (int) bytes.size();
   fwrite(&size, sizeof(int), 1, fp);
@@ -590,6 +606,8 @@ void FixPeriDG::restart(char *buf)
       stored_quadrature = q.words[0];
       stored_args = q.numbers;
       stored_correction = c.words[0];
+      // files of older builds have none: their broken-bond forces are not kept
+      if (rec.find("broken_step")) broken_step_ = (bigint) rec.number("broken_step");
     } catch (std::invalid_argument &e) {
       error->all(FLERR, "Fix peri/dg: the restart file's record is unreadable: {}", e.what());
     }
@@ -634,8 +652,33 @@ void FixPeriDG::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  const int size = static_cast<int>(extra[nlocal][m]);
   m++;
-  unpack_exchange(nlocal, &extra[nlocal][m]);
+  const int np = static_cast<int>(extra[nlocal][m]);
+  const bool current = size == 2 + PER_PARTNER * np + PER_ATOM;
+  if (!current && size != 2 + PER_PARTNER * np + PER_ATOM_OLD)
+    error->one(FLERR,
+               "Fix peri/dg: a per-atom record of the restart file has {} values, which "
+               "no version of this fix writes for {} partners",
+               size, np);
+  unpack_atom(nlocal, &extra[nlocal][m], current);
+}
+
+/* ----------------------------------------------------------------------
+   the broken-bond forces of a new step: the old ones are cleared (they belong to an
+   earlier step), unless this is the same step again (a new run's set-up)
+------------------------------------------------------------------------- */
+
+void FixPeriDG::start_broken_forces(bigint step)
+{
+  if (step == broken_step_) return;
+  if (any_broken_) {
+    const int nlocal = atom->nlocal;
+    for (int i = 0; i < nlocal; i++)
+      for (int d = 0; d < 4; d++) broken_force_[i][d] = 0.0;
+  }
+  any_broken_ = false;
+  broken_step_ = step;
 }
 
 int FixPeriDG::size_restart(int nlocal)

@@ -81,6 +81,24 @@ class FixPeriDG : public Fix {
     output[i][3] = nintact[i];
   }
 
+  // --- the bonds that broke at the last force evaluation. Their forces were part of that
+  // step's forces; the evaluation at the next run's set-up (same positions, same step) no
+  // longer sees them, so the pair style adds these back there, and a run split in two
+  // continues as one run. Per owned atom: the force density and the energy (its end's
+  // share) of its bonds that broke at step broken_step(); they travel with the atom and are
+  // kept in restart files.
+  bigint broken_step() const { return broken_step_; }
+  const double *const *broken_force() const { return broken_force_; }
+  void start_broken_forces(bigint step);    // clears them unless they are of this step
+  void add_broken_force(int i, double fx, double fy, double fz, double energy)
+  {
+    broken_force_[i][0] += fx;
+    broken_force_[i][1] += fy;
+    broken_force_[i][2] += fz;
+    broken_force_[i][3] += energy;
+    any_broken_ = true;
+  }
+
   // --- the quadrature and the surface correction, by name
   const std::string &quadrature_name() const { return quadrature.name; }
   // the pair style settles 'auto' before the family is built (peri/pmb/rate/compat: lammps)
@@ -116,6 +134,7 @@ class FixPeriDG : public Fix {
   static constexpr int MAX_FORWARD_COLUMNS = 15;
 
  protected:
+  int unpack_atom(int nlocal, const double *buf, bool with_broken);
   PeriShpb::Quadrature quadrature;    // name "auto" until resolved
   std::string correction_name_;
   std::unique_ptr<PeriSurfaceCorrection> correction;
@@ -131,6 +150,9 @@ class FixPeriDG : public Fix {
   double *family_volume, *intact_volume;    // sum of V_j w_ij over all / intact bonds
   double *nintact;                          // number of intact bonds
   double *strain_rate, *gc;                 // per-point rate and G_c
+  double **broken_force_;                   // fx fy fz energy of bonds broken at broken_step_
+  bigint broken_step_;
+  bool any_broken_;    // some owned atom may hold a nonzero broken_force_ row
   // per-atom output: damage, rate, G_c, intact bonds, family volume, g_x g_y g_z; kept up to
   // date as the state changes (no pass over all atoms per step)
   double **output;

@@ -613,6 +613,10 @@ void PairPeriPMBRate::compute(int eflag, int vflag)
   }
 
   if (fix_dg->family_built()) {
+    // the set-up of a run that continues the last one: the same positions at the same step
+    // again; its forces are those of that step, bonds that broke there included
+    recompute = continue_runs && update->setupflag && fix_dg->broken_step() == update->ntimestep;
+    fix_dg->start_broken_forces(update->ntimestep);
     update_table();
     fill_slots();
     broken.clear();
@@ -628,6 +632,7 @@ void PairPeriPMBRate::compute(int eflag, int vflag)
     }
     break_bonds();
     add_bond_forces();
+    if (recompute) add_broken_forces();
     if (update->setupflag) check_time_step();
   }
   check_finite_forces();
@@ -729,7 +734,7 @@ void PairPeriPMBRate::bond_pass()
   crit.rate = slot_rate.data();    // 0 to start: a point's rate is >= 0
   crit.half_k = class_half_k.data();
   run_bond_loop(crit);
-  update_local_rates();
+  if (!recompute) update_local_rates();
 }
 
 // critical stretch of the global-rate modes, re-evaluated every step
@@ -806,7 +811,11 @@ void PairPeriPMBRate::bond_energies()
 
 void PairPeriPMBRate::break_bonds()
 {
+  // a recomputed step breaks nothing: its breaks were made, and its criterion evaluated,
+  // the first time (the uninterrupted run evaluates it next at the next step)
+  if (recompute) broken.clear();
   if (broken.empty()) return;
+  if (continue_runs) keep_broken_forces();
   const tagint *tag = atom->tag;
   const double *vfrac = atom->vfrac;
   const std::vector<int> &atom_of = table.slot_atom();
@@ -829,6 +838,53 @@ void PairPeriPMBRate::break_bonds()
       }
     }
     cols[b.column].mask &= (std::uint16_t) ~b.lanes;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the forces and energies that the bonds breaking now contributed to this step (the bond
+   loop's formulas, at each owned end), kept by fix peri/dg for a set-up at this step
+------------------------------------------------------------------------- */
+
+void PairPeriPMBRate::keep_broken_forces()
+{
+  constexpr int W = BondTable::WIDTH;
+  const std::vector<int> &atom_of = table.slot_atom();
+  const auto &cols = table.columns();
+  const double *factor = table.corrected() ? table.factor().data() : nullptr;
+  const int nown = table.nown();
+  for (const PeriShpb::BrokenLanes &b : broken)
+    for (int l = 0; l < W; l++) {
+      if (!(b.lanes & (1u << l))) continue;
+      const int pi = b.first + l, pj = table.partner(b.column, l);
+      const double dx = slot_x[pi] - slot_x[pj], dy = slot_y[pi] - slot_y[pj],
+                   dz = slot_z[pi] - slot_z[pj];
+      const double r = sqrt(PeriShpb::squared_length(dx, dy, dz));
+      const double r0 = table.r0(b.column, l);
+      const double modulus =
+          class_cw[cols[b.column].cls] * (factor ? factor[(size_t) b.column * W + l] : 1.0);
+      const double s_over_r = 1.0 / r0 - 1.0 / r;
+      const double g = modulus * s_over_r;
+      const double w = PeriShpb::pmb_bond_energy(modulus, s_over_r * r, r0);
+      const double gi = g * slot_vol[pj], gj = g * slot_vol[pi];
+      fix_dg->add_broken_force(atom_of[pi], -gi * dx, -gi * dy, -gi * dz, 0.5 * w * slot_vol[pj]);
+      if (pj < nown)
+        fix_dg->add_broken_force(atom_of[pj], gj * dx, gj * dy, gj * dz, 0.5 * w * slot_vol[pi]);
+    }
+}
+
+// a recomputed step: the forces and energies of the bonds that broke at it the first time
+void PairPeriPMBRate::add_broken_forces()
+{
+  const double *const *kept = fix_dg->broken_force();
+  double **f = atom->f;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    f[i][0] += kept[i][0];
+    f[i][1] += kept[i][1];
+    f[i][2] += kept[i][2];
+    if (eflag_global) eng_vdwl += kept[i][3];
+    if (eflag_atom) eatom[i] += kept[i][3];
   }
 }
 

@@ -124,6 +124,12 @@ class PairPeriPMBRate : public Pair {
   std::string restart_family_fix;    // read_restart: the ID of the fix that held the family
   double stable_dt = HUGE_VAL;       // of the bonds, at the last run's set-up
   void check_time_step();
+  // a run continues the last one exactly (fix peri/dg keeps the forces of the bonds broken
+  // at its last step); peri/pmb/rate/compat does as peri/pmb, which evaluates the step again
+  bool continue_runs = true;
+  bool recompute = false;    // this evaluation repeats the last step's (a run's set-up)
+  void keep_broken_forces();
+  void add_broken_forces();
   void check_finite_forces();
   template <int EVFLAG, int SYMMETRIC> void compute_contact();
 

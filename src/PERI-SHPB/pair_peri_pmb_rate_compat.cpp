@@ -35,6 +35,7 @@ PairPeriPMBRateCompat::PairPeriPMBRateCompat(LAMMPS *_lmp) :
 {
   contact_symmetric = true;
   compat_flag = 1;
+  continue_runs = false;    // peri/pmb evaluates the step again at a run's set-up
   contact_factor = COMPAT_CONTACT_FACTOR;
 }
 

@@ -171,3 +171,70 @@ run             10
     message = run(again, tmp_path, name="in.again").error
     assert "the restart file holds the bond family of fix PD" in message
     assert "Define 'fix PD all peri/dg ...'" in message
+
+
+# --------------------------------------------------------------- runs split in two (item 6)
+
+PULLED = BLOCK.replace("variable        vx atom 2.0*", "variable        vx atom 60.0*") + """
+thermo_style    custom step pe ke f_PD[1]
+thermo_modify   format float %.17g
+thermo          50
+"""
+
+
+def all_thermo(result):
+    from lmprun import parse_thermo
+
+    rows = {}
+    for table in parse_thermo(result.log):
+        for k, step in enumerate(table["Step"]):
+            rows.setdefault(int(step), []).append(
+                (table["PotEng"][k], table["KinEng"][k], table["f_PD[1]"][k]))
+    return rows
+
+
+@pytest.mark.parametrize("rate,np", [("rate constant 10", 1), ("rate constant 10", 2),
+                                     ("rate local 2e-8", 1), ("rate local 2e-8", 2)])
+def test_a_run_split_into_many_continues_as_one_run(tmp_path, rate, np):
+    deck = PULLED.format(dx=DX, vol=DX**3, rate=rate, delta=3.0001 * DX, dt=2e-9)
+    if "local" in rate:
+        # the local stretch rates here are ~1e4 1/s: a law that still lets bonds break
+        deck = deck.replace("gc linear 27.13 43.80", "gc linear 0.005 43.80")
+    one = all_thermo(run_ok(deck + "run 300\n", tmp_path / "one", np=np))
+    many = all_thermo(run_ok(deck + "run 10\n" * 30, tmp_path / "many", np=np))
+    broken = one[0][0][2] - one[300][0][2]
+    assert broken > 5000, "the block must fracture across the run boundaries"
+    for step in range(0, 301, 50):
+        pe, ke, intact = one[step][0]
+        # every printing of the step (a boundary step is printed by both runs) agrees
+        for pe2, ke2, intact2 in many[step]:
+            assert intact2 == intact, step
+            assert pe2 == pytest.approx(pe, rel=1e-9), step
+            assert ke2 == pytest.approx(ke, rel=1e-9), step
+
+
+def test_a_restart_in_the_middle_of_fracture_continues_as_one_run(tmp_path):
+    deck = PULLED.format(dx=DX, vol=DX**3, rate="rate constant 10", delta=3.0001 * DX, dt=2e-9)
+    one = all_thermo(run_ok(deck.replace("thermo          50", "thermo          1") +
+                            "run 300\n", tmp_path / "one"))
+    # restart at a step where bonds break: their forces belong to that step
+    cut = next(k for k in range(120, 300) if one[k][0][2] < one[k - 1][0][2])
+    run_ok(deck + f"run {cut}\nwrite_restart mid.restart\n", tmp_path / "split")
+    again = f"""
+read_restart    mid.restart
+neighbor        3e-5 bin
+fix             PD all peri/dg
+fix             1 all nve
+thermo_style    custom step pe ke f_PD[1]
+thermo_modify   format float %.17g
+thermo          1
+run             {300 - cut}
+"""
+    second = all_thermo(run_ok(again, tmp_path / "split", name="in.again"))
+    assert one[cut][0][2] > one[300][0][2] + 1000, "bonds break after the restart"
+    for step in range(cut, 301, 10):
+        pe, ke, intact = one[step][0]
+        pe2, ke2, intact2 = second[step][0]
+        assert intact2 == intact, step
+        assert pe2 == pytest.approx(pe, rel=1e-9), step
+        assert ke2 == pytest.approx(ke, rel=1e-9), step
