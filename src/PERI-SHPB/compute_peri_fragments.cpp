@@ -179,7 +179,7 @@ void ComputePeriFragments::label_fragments()
     if (label[i] == 0) continue;
     for (int jj = 0; jj < npartner[i]; jj++) {
       if (partner[i][jj] == 0) continue;    // broken
-      const int j = atom->map(partner[i][jj]);
+      const int j = fix_dg->local_partner(partner[i][jj]);
       if (j < 0 || label[j] == 0) continue;    // beyond the ghost cutoff, or outside the group
       const int ri = find_root(i), rj = find_root(j);
       if (ri != rj) root[MAX(ri, rj)] = MIN(ri, rj);

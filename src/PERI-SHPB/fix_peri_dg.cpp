@@ -34,8 +34,8 @@ using namespace FixConst;
 // per-atom restart/exchange record: npartner, then (tag, r0, weight, modulus factor) per
 // partner, then family_volume, intact_volume, nintact, strain_rate, gc, g_x, g_y, g_z
 static constexpr int PER_PARTNER = 4;
-static constexpr int PER_ATOM = 12;
-// per-atom restart records of files written before broken_force_ was kept: 4 fewer
+static constexpr int PER_ATOM = 13;
+// per-atom restart records of files written before own_tag and broken_force_ were kept
 static constexpr int PER_ATOM_OLD = 8;
 static constexpr int NOUTPUT = 8;
 
@@ -53,8 +53,8 @@ FixPeriDG::FixPeriDG(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), first(1), version(0), maxpartner(1), npartner(nullptr), partner(nullptr),
     r0(nullptr), weight(nullptr), modulus_factor(nullptr), point_factor(nullptr),
     family_volume(nullptr), intact_volume(nullptr), nintact(nullptr), strain_rate(nullptr),
-    gc(nullptr), broken_force_(nullptr), broken_step_(-1), any_broken_(false), output(nullptr),
-    list(nullptr), forward_array(nullptr), forward_ncol(0), forward_gc(false)
+    gc(nullptr), own_tag(nullptr), broken_force_(nullptr), broken_step_(-1), any_broken_(false),
+    output(nullptr), list(nullptr), forward_array(nullptr), forward_ncol(0), forward_gc(false)
 {
   if (!atom->peri_flag)
     error->all(FLERR, "Fix peri/dg requires atom_style peri (it needs per-atom volumes)");
@@ -159,6 +159,7 @@ FixPeriDG::~FixPeriDG()
   memory->destroy(nintact);
   memory->destroy(strain_rate);
   memory->destroy(gc);
+  memory->destroy(own_tag);
   memory->destroy(broken_force_);
   memory->destroy(output);
 }
@@ -180,6 +181,19 @@ void FixPeriDG::init()
     error->all(FLERR, "Fix peri/dg requires pair_style peri/pmb/rate or peri/pmb/rate/compat");
   if (quadrature.name == "auto")
     error->all(FLERR, "Fix peri/dg quadrature auto was not resolved by the pair style");
+  if (!first) {
+    // every rank learns of a renumbering, so that the message reaches the log
+    bigint mine = 0, all = 0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if (own_tag[i] != atom->tag[i]) mine++;
+    MPI_Allreduce(&mine, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    if (all > 0)
+      error->all(FLERR,
+                 "Fix peri/dg: atom IDs changed after the bond family was built ({} atoms "
+                 "have new IDs): the family names its partners by ID. Use 'delete_atoms ... "
+                 "compress no' and do not reset atom IDs after the first run",
+                 all);
+  }
   // the lattice sets the weights when the family is built; a restored family has them already
   if (quadrature.name == "lammps" && first) {
     if (!domain->lattice || domain->lattice->style == Lattice::NONE ||
@@ -320,6 +334,7 @@ void FixPeriDG::build_family()
         std::swap(weight[i][b - 1], weight[i][b]);
       }
     npartner[i] = n;
+    own_tag[i] = tag[i];
     nintact[i] = n;
     intact_volume[i] = family_volume[i];
     point_factor[i][0] = point_factor[i][1] = point_factor[i][2] = 1.0;
@@ -490,6 +505,7 @@ void FixPeriDG::grow_arrays(int nmax)
   array_atom = output;
   memory->grow(strain_rate, nmax, "peri/dg:strain_rate");
   memory->grow(gc, nmax, "peri/dg:gc");
+  memory->grow(own_tag, nmax, "peri/dg:own_tag");
   memory->grow(broken_force_, nmax, 4, "peri/dg:broken_force");
 }
 
@@ -501,6 +517,7 @@ void FixPeriDG::set_arrays(int i)
   strain_rate[i] = gc[i] = 0.0;
   point_factor[i][0] = point_factor[i][1] = point_factor[i][2] = 1.0;
   for (int d = 0; d < 4; d++) broken_force_[i][d] = 0.0;
+  own_tag[i] = atom->tag[i];
   fill_row(i);
 }
 
@@ -521,6 +538,7 @@ void FixPeriDG::copy_arrays(int i, int j, int /*delflag*/)
   strain_rate[j] = strain_rate[i];
   gc[j] = gc[i];
   for (int d = 0; d < 4; d++) broken_force_[j][d] = broken_force_[i][d];
+  own_tag[j] = own_tag[i];
 }
 
 // broken bonds travel too: damage, restarts and the broken-bond count need them
@@ -541,6 +559,7 @@ int FixPeriDG::pack_exchange(int i, double *buf)
   buf[m++] = gc[i];
   for (int d = 0; d < 3; d++) buf[m++] = point_factor[i][d];
   for (int d = 0; d < 4; d++) buf[m++] = broken_force_[i][d];
+  buf[m++] = ubuf(own_tag[i]).d;
   return m;
 }
 
@@ -567,6 +586,8 @@ int FixPeriDG::unpack_atom(int nlocal, const double *buf, bool with_broken)
   gc[nlocal] = buf[m++];
   for (int d = 0; d < 3; d++) point_factor[nlocal][d] = buf[m++];
   for (int d = 0; d < 4; d++) broken_force_[nlocal][d] = with_broken ? buf[m++] : 0.0;
+  // older restart records hold no ID: the atom's own, as the file gives it
+  own_tag[nlocal] = with_broken ? (tagint) ubuf(buf[m++]).i : atom->tag[nlocal];
   if (with_broken) any_broken_ = true;
   fill_row(nlocal);
   return m;
@@ -662,6 +683,18 @@ void FixPeriDG::unpack_restart(int nlocal, int nth)
                "no version of this fix writes for {} partners",
                size, np);
   unpack_atom(nlocal, &extra[nlocal][m], current);
+}
+
+void FixPeriDG::check_atom_ids() const
+{
+  const tagint *tag = atom->tag;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (own_tag[i] != tag[i])
+      error->one(FLERR,
+                 "Fix peri/dg: atom IDs changed after the bond family was built (atom {} was "
+                 "{}): the family names its partners by ID. Use 'delete_atoms ... compress no' "
+                 "and do not reset atom IDs after the first run",
+                 tag[i], own_tag[i]);
 }
 
 /* ----------------------------------------------------------------------

@@ -11,6 +11,7 @@ FixStyle(peri/dg,FixPeriDG);
 #ifndef LMP_FIX_PERI_DG_H
 #define LMP_FIX_PERI_DG_H
 
+#include "atom.h"
 #include "fix.h"
 #include "peri_quadrature.h"
 
@@ -81,6 +82,20 @@ class FixPeriDG : public Fix {
     output[i][3] = nintact[i];
   }
 
+  // The local index of the partner with ID partner_tag (owned or ghost), or -1 when no such
+  // atom is here. atom->map alone is not enough: after delete_atoms its array keeps stale
+  // entries above map_tag_max.
+  int local_partner(tagint partner_tag) const
+  {
+    if (partner_tag <= 0 || partner_tag > atom->map_tag_max) return -1;
+    const int j = atom->map(partner_tag);
+    if (j < 0 || j >= atom->nlocal + atom->nghost || atom->tag[j] != partner_tag) return -1;
+    return j;
+  }
+  // Stop if some owned atom's ID is not the one it had when the family was built
+  // (delete_atoms ... compress yes, reset_atoms id): every partner ID would name another atom
+  void check_atom_ids() const;
+
   // --- the bonds that broke at the last force evaluation. Their forces were part of that
   // step's forces; the evaluation at the next run's set-up (same positions, same step) no
   // longer sees them, so the pair style adds these back there, and a run split in two
@@ -150,6 +165,7 @@ class FixPeriDG : public Fix {
   double *family_volume, *intact_volume;    // sum of V_j w_ij over all / intact bonds
   double *nintact;                          // number of intact bonds
   double *strain_rate, *gc;                 // per-point rate and G_c
+  tagint *own_tag;                          // each atom's ID when the family was built
   double **broken_force_;                   // fx fy fz energy of bonds broken at broken_step_
   bigint broken_step_;
   bool any_broken_;    // some owned atom may hold a nonzero broken_force_ row

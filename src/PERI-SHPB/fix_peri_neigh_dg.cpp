@@ -110,7 +110,7 @@ void FixPeriNeighDG::build()
         broken++;
         continue;
       }
-      int j = atom->map(tags[i][jj]);
+      int j = fix_dg->local_partner(tags[i][jj]);
       if (j < 0) error->one(FLERR, "Fix PERI_NEIGH/DG: a bond partner is not on this rank");
       vinter[i] += vfrac[j];
     }

@@ -479,6 +479,7 @@ void PairPeriPMBRate::build_table()
   if (fix_dg->max_partners() > 0xFFFF)
     error->all(FLERR, "Pair style {} supports at most 65535 partners per particle",
                force->pair_style);
+  fix_dg->check_atom_ids();
   size_t total = 0;
   for (int i = 0; i < nlocal; i++) total += fam.npartner[i];
   std::vector<int> start(nlocal + 1), partner(total);
@@ -490,7 +491,7 @@ void PairPeriPMBRate::build_table()
     const tagint *ptag = fam.partner[i];
     for (int jj = 0; jj < fam.npartner[i]; jj++) {
       if (ptag[jj] == 0) continue;
-      int j = atom->map(ptag[jj]);
+      int j = fix_dg->local_partner(ptag[jj]);
       if (j < 0) {
         // partner no longer within the ghost cutoff without having broken: break it now
         fix_dg->break_bond(i, jj, vfrac[i]);

@@ -48,7 +48,7 @@ namespace {
       vol.clear();
       w.clear();
       for (int jj = 0; jj < fam.npartner[i]; jj++) {
-        const int j = domain->closest_image(i, atom->map(fam.partner[i][jj]));
+        const int j = domain->closest_image(i, fix.local_partner(fam.partner[i][jj]));
         if (j < 0) error->one(FLERR, "Fix peri/dg: a partner is missing while building the family");
         for (int k = 0; k < 3; k++) vec.push_back(x[j][k] - x[i][k]);
         vol.push_back(vfrac[j]);
@@ -65,7 +65,7 @@ namespace {
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
       for (int jj = 0; jj < fam.npartner[i]; jj++) {
-        const int j = domain->closest_image(i, atom->map(fam.partner[i][jj]));
+        const int j = domain->closest_image(i, fix.local_partner(fam.partner[i][jj]));
         const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
         fam.modulus_factor[i][jj] =
             PeriShpb::bond_modulus_factor(xi, fam.point_factor[i], fam.point_factor[j]);

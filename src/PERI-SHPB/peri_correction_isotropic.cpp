@@ -63,7 +63,7 @@ namespace {
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
       for (int jj = 0; jj < fam.npartner[i]; jj++) {
-        const int j = domain->closest_image(i, atom->map(fam.partner[i][jj]));
+        const int j = domain->closest_image(i, fix.local_partner(fam.partner[i][jj]));
         if (j < 0) error->one(FLERR, "Fix peri/dg: a partner is missing while building the family");
         const int s = first_slot[i] + jj;
         other[s] = j;

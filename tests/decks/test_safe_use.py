@@ -238,3 +238,72 @@ run             {300 - cut}
         assert intact2 == intact, step
         assert pe2 == pytest.approx(pe, rel=1e-9), step
         assert ke2 == pytest.approx(ke, rel=1e-9), step
+
+
+# ------------------------------------------------------------ deleting atoms (item 1)
+
+DELETED = """
+units           si
+boundary        s s s
+atom_style      peri
+atom_modify     map array
+lattice         sc 1e-4
+region          box block -2 22 -2 22 -2 12
+create_box      1 box
+region          body block 0 20 0 20 0 10
+region          cut block INF INF 1.75e-3 INF INF INF units box
+region          below block INF INF INF 1.75e-3 INF INF units box
+region          kept intersect 2 body below
+create_atoms    1 region {region}
+set             group all density 4750
+set             group all volume 1e-12
+pair_style      peri/pmb/rate rate constant 10
+pair_coeff      * * youngs 500e9 horizon 3.0001e-4 gc linear 27.13 43.80
+neighbor        3e-5 bin
+fix             PD all peri/dg
+fix             1 all nve
+timestep        2e-9
+thermo_style    custom step pe ke f_PD[1] atoms
+thermo_modify   format float %.17g
+thermo          10
+"""
+
+
+@pytest.mark.parametrize("np", [1, 2])
+def test_deleting_atoms_after_the_first_run_leaves_the_rest_of_the_body_intact(tmp_path, np):
+    deck = DELETED.format(region="body") + "run 10\ndelete_atoms region cut compress no\nrun 100\n"
+    after = run_ok(deck, tmp_path / "cut", np=np).thermo(1)
+    # the body that was never cut: the same atoms, created as they are
+    fresh = run_ok(DELETED.format(region="kept") + "run 0\n", tmp_path / "fresh").thermo()
+    assert after["Atoms"][0] == fresh["Atoms"][0] < 4851
+    # every bond between the remaining atoms is intact, at rest: no force, no energy
+    assert all(after["f_PD[1]"] == fresh["f_PD[1]"][0])
+    assert max(abs(after["PotEng"])) < 1e-12 and max(abs(after["KinEng"])) < 1e-12
+
+
+@pytest.mark.parametrize("np", [1, 2])
+def test_renumbered_atom_ids_are_refused(tmp_path, np):
+    deck = DELETED.format(region="body") + "run 10\ndelete_atoms region cut compress yes\nrun 10\n"
+    result = run(deck, tmp_path, np=np)
+    assert result.returncode != 0
+    assert "atom IDs changed after the bond family was built" in (
+        (result.error or "") + result.stdout + result.log)
+
+
+@pytest.mark.parametrize("np", [1, 2])
+def test_atoms_lost_through_a_fixed_boundary_break_their_bonds(tmp_path, np):
+    # the slab beyond the cut leaves the fixed box within one step (20 spacings per step) and
+    # is lost; the bonds to it break, the rest of the block stays at rest
+    deck = DELETED.format(region="body").replace("boundary        s s s", "boundary        f f f") \
+        + """thermo_modify   lost ignore
+run             10
+group           slab region cut
+velocity        slab set 0 1e6 0 units box
+run             20
+"""
+    after = run_ok(deck, tmp_path / "lost", np=np).thermo(1)
+    fresh = run_ok(DELETED.format(region="kept").replace(
+        "boundary        s s s", "boundary        f f f") + "run 0\n", tmp_path / "fresh").thermo()
+    assert after["Atoms"][-1] == fresh["Atoms"][0] < after["Atoms"][0]
+    assert after["f_PD[1]"][-1] == fresh["f_PD[1]"][0]
+    assert abs(after["PotEng"][-1]) < 1e-12 and abs(after["KinEng"][-1]) < 1e-12
