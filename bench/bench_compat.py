@@ -99,7 +99,8 @@ def main():
               f"{t_old / t_mine:.2f}x the baseline")
     print(f"load average at the end: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     for step, d in force_diff.items():
-        print(f"max relative force difference at step {step}: {d:.2e} (goal <= 1e-10)")
+        print(f"max relative force difference at step {step}: {d:.2e} (the trajectories part by "
+              "round-off; the 1e-10 goal holds on one configuration: test_compat_vs_peri_pmb.py)")
     print(f"broken bonds after 1000 steps: peri/pmb {broken_ref:.0f}, compat {broken_mine:.0f} "
           f"({abs(broken_mine / broken_ref - 1):.3%} apart, goal <= 2%)")
     print(f"runs kept in {work}")
