@@ -25,6 +25,7 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 
@@ -53,8 +54,10 @@ FixPeriDG::FixPeriDG(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), first(1), version(0), maxpartner(1), npartner(nullptr), partner(nullptr),
     r0(nullptr), weight(nullptr), modulus_factor(nullptr), point_factor(nullptr),
     family_volume(nullptr), intact_volume(nullptr), nintact(nullptr), strain_rate(nullptr),
-    gc(nullptr), own_tag(nullptr), broken_force_(nullptr), broken_step_(-1), any_broken_(false),
-    output(nullptr), list(nullptr), forward_array(nullptr), forward_ncol(0), forward_gc(false)
+    gc(nullptr), own_tag(nullptr), broken_force_(nullptr), broken_step_(-1),
+    any_broken_(false), position_sum_{0.0, 0.0}, restored_sum_{0.0, 0.0},
+    positions_restored_(false), output(nullptr), list(nullptr), forward_array(nullptr),
+    forward_ncol(0), forward_gc(false)
 {
   if (!atom->peri_flag)
     error->all(FLERR, "Fix peri/dg requires atom_style peri (it needs per-atom volumes)");
@@ -599,6 +602,9 @@ int FixPeriDG::unpack_atom(int nlocal, const double *buf, bool with_broken)
 // the quadrature (name and arguments) and the surface correction
 void FixPeriDG::write_restart(FILE *fp)
 {
+  // every rank calls this: the positions' sums are reduced here, the record is rank 0's
+  double global[2] = {restored_sum_[0], restored_sum_[1]};
+  if (!positions_restored_) MPI_Allreduce(position_sum_, global, 2, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
   PeriShpb::RestartRecord rec;
   rec.add("first", (double) first);
@@ -606,6 +612,7 @@ void FixPeriDG::write_restart(FILE *fp)
   rec.add("quadrature", quadrature.coefficients, {quadrature.name});
   rec.add("correction", std::vector<double>{}, {correction_name_});
   rec.add("broken_step", (double) broken_step_);
+  rec.add("positions", std::vector<double>{global[0], global[1]});
   const std::string bytes = rec.serialise();
   int size = (int) bytes.size();
   fwrite(&size, sizeof(int), 1, fp);
@@ -629,6 +636,12 @@ void FixPeriDG::restart(char *buf)
       stored_correction = c.words[0];
       // files of older builds have none: their broken-bond forces are not kept
       if (rec.find("broken_step")) broken_step_ = (bigint) rec.number("broken_step");
+      if (const auto *f = rec.find("positions"))
+        if (f->numbers.size() == 2) {
+          restored_sum_[0] = f->numbers[0];
+          restored_sum_[1] = f->numbers[1];
+          positions_restored_ = true;
+        }
     } catch (std::invalid_argument &e) {
       error->all(FLERR, "Fix peri/dg: the restart file's record is unreadable: {}", e.what());
     }
@@ -698,13 +711,50 @@ void FixPeriDG::check_atom_ids() const
 }
 
 /* ----------------------------------------------------------------------
-   the broken-bond forces of a new step: the old ones are cleared (they belong to an
-   earlier step), unless this is the same step again (a new run's set-up)
+   the broken-bond forces of a new evaluation: the old ones are cleared (they belong to an
+   earlier step, or to positions that have changed since), unless the evaluation repeats
+   the last one (a new run's set-up at the same step and positions)
 ------------------------------------------------------------------------- */
 
-void FixPeriDG::start_broken_forces(bigint step)
+void FixPeriDG::position_sums(double sums[2]) const
 {
-  if (step == broken_step_) return;
+  const double *const *x = atom->x;
+  const imageint *image = atom->image;
+  const tagint *tag = atom->tag;
+  sums[0] = sums[1] = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    double u[3];
+    domain->unmap(x[i], image[i], u);
+    // a weight in [1, 2) from the ID, so that displacements that sum to zero still show
+    const double w =
+        1.0 + (double) (((std::uint64_t) tag[i] * 2654435761ULL) % 4294967296ULL) / 4294967296.0;
+    sums[0] += w * (u[0] + 1.37 * u[1] + 1.91 * u[2]);
+    sums[1] += w * (fabs(u[0]) + 1.37 * fabs(u[1]) + 1.91 * fabs(u[2]));
+  }
+}
+
+void FixPeriDG::record_positions()
+{
+  position_sums(position_sum_);
+  positions_restored_ = false;
+}
+
+bool FixPeriDG::same_positions()
+{
+  double mine[4], all[4];
+  position_sums(mine);
+  mine[2] = positions_restored_ ? 0.0 : position_sum_[0];
+  mine[3] = positions_restored_ ? 0.0 : position_sum_[1];
+  MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_SUM, world);
+  if (positions_restored_) all[2] = restored_sum_[0], all[3] = restored_sum_[1];
+  // round-off of summing in another order (atoms change ranks at a set-up)
+  const double scale = MAX(all[1], all[3]);
+  return fabs(all[0] - all[2]) <= 1e-12 * scale && fabs(all[1] - all[3]) <= 1e-12 * scale;
+}
+
+void FixPeriDG::start_broken_forces(bigint step, bool repeat)
+{
+  if (repeat) return;
   if (any_broken_) {
     const int nlocal = atom->nlocal;
     for (int i = 0; i < nlocal; i++)

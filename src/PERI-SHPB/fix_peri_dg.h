@@ -103,8 +103,14 @@ class FixPeriDG : public Fix {
   // share) of its bonds that broke at step broken_step(); they travel with the atom and are
   // kept in restart files.
   bigint broken_step() const { return broken_step_; }
+  // The positions of the last force evaluation, as a weighted sum over the atoms (each atom's
+  // unwrapped coordinates times a weight from its ID), recorded at every evaluation; a set-up
+  // at the same step repeats that step only if the atoms have not moved since (displace_atoms
+  // or set between runs do move them). Collective.
+  void record_positions();
+  bool same_positions();
   const double *const *broken_force() const { return broken_force_; }
-  void start_broken_forces(bigint step);    // clears them unless they are of this step
+  void start_broken_forces(bigint step, bool repeat);    // clears them unless repeat
   void add_broken_force(int i, double fx, double fy, double fz, double energy)
   {
     broken_force_[i][0] += fx;
@@ -168,6 +174,10 @@ class FixPeriDG : public Fix {
   tagint *own_tag;                          // each atom's ID when the family was built
   double **broken_force_;                   // fx fy fz energy of bonds broken at broken_step_
   bigint broken_step_;
+  double position_sum_[2];    // this rank's weighted sum and sum of magnitudes, last step
+  double restored_sum_[2];    // from a restart file: the global ones (valid if restored_)
+  bool positions_restored_;
+  void position_sums(double sums[2]) const;
   bool any_broken_;    // some owned atom may hold a nonzero broken_force_ row
   // per-atom output: damage, rate, G_c, intact bonds, family volume, g_x g_y g_z; kept up to
   // date as the state changes (no pass over all atoms per step)

@@ -616,8 +616,9 @@ void PairPeriPMBRate::compute(int eflag, int vflag)
   if (fix_dg->family_built()) {
     // the set-up of a run that continues the last one: the same positions at the same step
     // again; its forces are those of that step, bonds that broke there included
-    recompute = continue_runs && update->setupflag && fix_dg->broken_step() == update->ntimestep;
-    fix_dg->start_broken_forces(update->ntimestep);
+    recompute = continue_runs && update->setupflag && fix_dg->broken_step() == update->ntimestep &&
+        fix_dg->same_positions();
+    fix_dg->start_broken_forces(update->ntimestep, recompute);
     update_table();
     fill_slots();
     broken.clear();
@@ -634,6 +635,7 @@ void PairPeriPMBRate::compute(int eflag, int vflag)
     break_bonds();
     add_bond_forces();
     if (recompute) add_broken_forces();
+    if (continue_runs) fix_dg->record_positions();
     if (update->setupflag) check_time_step();
   }
   check_finite_forces();

@@ -307,3 +307,27 @@ run             20
     assert after["Atoms"][-1] == fresh["Atoms"][0] < after["Atoms"][0]
     assert after["f_PD[1]"][-1] == fresh["f_PD[1]"][0]
     assert abs(after["PotEng"][-1]) < 1e-12 and abs(after["KinEng"][-1]) < 1e-12
+
+
+def test_atoms_moved_between_runs_get_their_forces_evaluated_anew(tmp_path):
+    # displace_atoms between two runs at the same step: the set-up must not repeat the last
+    # step (its positions are gone); forces and breaks as if the atoms had started there
+    dump = ("dump d all custom 1 f.dump id fx fy fz\ndump_modify d format float %.17g sort id\n")
+    head = block().replace("fix             1 all nve\n", "fix             1 all nve\n") + \
+        "thermo_style    custom step pe f_PD[1]\nthermo_modify   format float %.17g\n"
+    displace = "displace_atoms all random 3e-7 3e-7 3e-7 4871 units box\n"
+    moved = head + "run 0\n" + displace + dump + "run 0\n"
+    # the reference: the same, the second run at another step number (it cannot repeat)
+    fresh = head + "run 0\n" + displace + "reset_timestep 5\n" + dump + "run 0\n"
+    a = run_ok(moved, tmp_path / "moved")
+    b = run_ok(fresh, tmp_path / "fresh")
+    from lmprun import read_dump
+
+    (_, fa), = read_dump(tmp_path / "moved" / "f.dump")
+    (_, fb), = read_dump(tmp_path / "fresh" / "f.dump")
+    scale = max(abs(fb["fx"]).max(), abs(fb["fy"]).max())
+    assert scale > 0
+    for c in ("fx", "fy", "fz"):
+        assert abs(fa[c] - fb[c]).max() <= 1e-9 * scale
+    intact_moved, intact_fresh = a.thermo(1)["f_PD[1]"][-1], b.thermo(1)["f_PD[1]"][-1]
+    assert intact_moved == intact_fresh < a.thermo(0)["f_PD[1]"][0]

@@ -1,0 +1,74 @@
+"""Quick forms of the speed benchmarks in bench/ (issue 13): each runs as doc/performance.rst
+gives it, on a small case, and its printed figures are checked for what they must say
+whatever the machine (agreement of the loops, counts, determinism); the timings themselves
+are not tested."""
+
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+
+from lmprun import ENV, ROOT
+
+BUILD = os.environ.get("PERI_SHPB_BUILD", str(ROOT / "build"))
+
+
+def bench(script, *args, timeout=900):
+    proc = subprocess.run([sys.executable, str(ROOT / "bench" / script), *args], env=ENV,
+                          capture_output=True, text=True, timeout=timeout)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    return proc.stdout
+
+
+def test_bond_kernel_agrees_with_the_plain_loop():
+    exe = os.path.join(BUILD, "bench_bond_kernel")
+    if not os.path.exists(exe):
+        pytest.skip("bench_bond_kernel is not built")
+    out = subprocess.run([exe, "16", "14", "12", "3"], capture_output=True, text=True,
+                         timeout=300, check=True).stdout
+    particles, bonds = map(int, re.search(r"(\d+) particles, (\d+) bonds", out).groups())
+    # each bond once: a simple cubic family of delta = 3 dx has 122 partners, 61 bonds a particle
+    assert particles == 16 * 14 * 12 and 20 * particles < bonds < 61 * particles
+    assert float(re.search(r"([0-9.]+) bytes per bond", out).group(1)) <= 12.0
+    assert float(re.search(r"max force difference / max force: (\S+)", out).group(1)) < 1e-10
+    for label in ("plain scalar loop", "vectorised loop"):
+        assert float(re.search(label + r":\s+([0-9.]+) ns", out).group(1)) > 0.0
+
+
+def test_block_quick_form():
+    out = bench("bench_block.py", "--n", "14", "12", "10", "--steps", "5", "--repeat", "1")
+    assert re.search(r"(\d+) particles, (\d+) bonds, 5 steps", out)
+    ns = [float(v) for v in re.findall(r"([0-9.]+) ns per bond per step", out)]
+    assert len(ns) >= 2 and all(v > 0 for v in ns)
+    assert "speed-up on 2 ranks" in out
+
+
+def test_build_against_itself_is_identical():
+    # the same build twice: every mode must agree to the last bit, and break the same bonds
+    out = bench("compare_builds.py", "--baseline", BUILD)
+    rows = [l for l in out.splitlines() if "broken" in l]
+    assert len(rows) == 5
+    for row in rows:
+        diffs = [float(v) for v in re.findall(r" (\d\.\de[-+]\d+)", row)]
+        assert len(diffs) == 9 and max(diffs) == 0.0, row
+        a, b = re.search(r"broken (\d+) / (\d+)", row).groups()
+        assert a == b and int(a) > 0, row
+
+
+def test_resolution_quick_form():
+    out = bench("bench_resolution.py", "--resolution", "quick", "--steps", "100",
+                "--ranks", "1")
+    row = re.search(r"quick \((\d+) particles, (\d+) bonds\)\s+this -np 1:\s+([0-9.]+) ms per "
+                    r"step", out)
+    assert row and int(row.group(1)) == 3487 and float(row.group(3)) > 0.0
+
+
+def test_scatter_quick_form():
+    out = bench("bench_scatter.py", "--resolution", "quick", "--ranks", "1", "2",
+                "--gc-step", "0")
+    peaks = [float(v) for v in re.findall(r"peak transmitted strain (\S+)", out)]
+    assert len(peaks) == 2 and all(1e-5 < p < 1e-2 for p in peaks)
+    # the transmitted peak does not depend on the rank count beyond round-off
+    assert peaks[1] == pytest.approx(peaks[0], rel=1e-6)
