@@ -721,10 +721,11 @@ void FixPeriDG::position_sums(double sums[2]) const
   const double *const *x = atom->x;
   const imageint *image = atom->image;
   const tagint *tag = atom->tag;
+  const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   sums[0] = sums[1] = 0.0;
   for (int i = 0; i < atom->nlocal; i++) {
-    double u[3];
-    domain->unmap(x[i], image[i], u);
+    double u[3] = {x[i][0], x[i][1], x[i][2]};
+    if (periodic) domain->unmap(x[i], image[i], u);    // a wrap between runs is no move
     // a weight in [1, 2) from the ID, so that displacements that sum to zero still show
     const double w =
         1.0 + (double) (((std::uint64_t) tag[i] * 2654435761ULL) % 4294967296ULL) / 4294967296.0;
