@@ -26,8 +26,12 @@ bench: setup
 	@$(PYTHON) bench/bench_block.py
 	@$(PYTHON) bench/bench_diagnose.py
 
+# LAMMPS's own style file, from the LAMMPS source the build was configured against
+LAMMPS_SRC = $(shell sed -n 's/^LAMMPS_SOURCE_DIR:PATH=//p' $(BUILD)/CMakeCache.txt 2>/dev/null)
+
 format:
-	@clang-format -i src/PERI-SHPB/*.cpp src/PERI-SHPB/*.h tests/unit/*.cpp
+	@test -f "$(LAMMPS_SRC)/.clang-format" || { echo "make format: no LAMMPS source found (run make setup first)"; exit 1; }
+	@clang-format -i --style=file:$(LAMMPS_SRC)/.clang-format src/PERI-SHPB/*.cpp src/PERI-SHPB/*.h tests/unit/*.cpp
 
 clean:
 	rm -rf $(BUILD)

@@ -557,8 +557,8 @@ TEST(StableTimeStep, ContinuumLimitOfThePMBBody)
   // step tends to delta / (c0 sqrt(12)) = 0.289 m h / c0 (0.87 h / c0 at m = 3)
   const double E = 500e9, rho = 4750.0, h = 1e-4, m = 6.0, delta = m * h;
   const double c = micro_modulus_3d(E, delta);
-  EXPECT_NEAR(c * 2.0 * M_PI * delta * delta, 24.0 * E / (delta * delta), 1e-9 * 24.0 * E /
-              (delta * delta));
+  EXPECT_NEAR(c * 2.0 * M_PI * delta * delta, 24.0 * E / (delta * delta),
+              1e-9 * 24.0 * E / (delta * delta));
   double sum = 0.0;
   const int reach = (int) m;
   for (int i = -reach; i <= reach; i++)
