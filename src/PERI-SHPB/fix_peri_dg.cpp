@@ -603,8 +603,10 @@ int FixPeriDG::unpack_atom(int nlocal, const double *buf, bool with_broken)
 void FixPeriDG::write_restart(FILE *fp)
 {
   // every rank calls this: the positions' sums are reduced here, the record is rank 0's
-  double global[2] = {restored_sum_[0], restored_sum_[1]};
-  if (!positions_restored_) MPI_Allreduce(position_sum_, global, 2, MPI_DOUBLE, MPI_SUM, world);
+  // (the atoms stand where the last force evaluation saw them)
+  double mine[2], global[2];
+  position_sums(mine);
+  MPI_Allreduce(mine, global, 2, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
   PeriShpb::RestartRecord rec;
   rec.add("first", (double) first);
@@ -734,7 +736,8 @@ void FixPeriDG::position_sums(double sums[2]) const
   }
 }
 
-void FixPeriDG::record_positions()
+// at the end of a run the atoms stand where its last force evaluation saw them
+void FixPeriDG::post_run()
 {
   position_sums(position_sum_);
   positions_restored_ = false;

@@ -37,6 +37,7 @@ class FixPeriDG : public Fix {
   void init_list(int, class NeighList *) override;
   void setup_post_neighbor() override;
   void setup(int) override;
+  void post_run() override;
   double compute_vector(int) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
@@ -103,11 +104,10 @@ class FixPeriDG : public Fix {
   // share) of its bonds that broke at step broken_step(); they travel with the atom and are
   // kept in restart files.
   bigint broken_step() const { return broken_step_; }
-  // The positions of the last force evaluation, as a weighted sum over the atoms (each atom's
-  // unwrapped coordinates times a weight from its ID), recorded at every evaluation; a set-up
-  // at the same step repeats that step only if the atoms have not moved since (displace_atoms
-  // or set between runs do move them). Collective.
-  void record_positions();
+  // The positions at the end of the last run, as a weighted sum over the atoms (each atom's
+  // unwrapped coordinates times a weight from its ID), recorded in post_run() and in restart
+  // files; a set-up at the same step repeats the last step only if the atoms have not moved
+  // since (displace_atoms or set between runs do move them). Collective.
   bool same_positions();
   const double *const *broken_force() const { return broken_force_; }
   void start_broken_forces(bigint step, bool repeat);    // clears them unless repeat
@@ -174,7 +174,7 @@ class FixPeriDG : public Fix {
   tagint *own_tag;                          // each atom's ID when the family was built
   double **broken_force_;                   // fx fy fz energy of bonds broken at broken_step_
   bigint broken_step_;
-  double position_sum_[2];    // this rank's weighted sum and sum of magnitudes, last step
+  double position_sum_[2];    // this rank's weighted sum and sum of magnitudes, last run's end
   double restored_sum_[2];    // from a restart file: the global ones (valid if restored_)
   bool positions_restored_;
   void position_sums(double sums[2]) const;

@@ -635,7 +635,6 @@ void PairPeriPMBRate::compute(int eflag, int vflag)
     break_bonds();
     add_bond_forces();
     if (recompute) add_broken_forces();
-    if (continue_runs) fix_dg->record_positions();
     if (update->setupflag) check_time_step();
   }
   check_finite_forces();
