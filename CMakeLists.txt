@@ -74,6 +74,7 @@ add_library(peri_shpb_kernels STATIC
   src/PERI-SHPB/shpb_contact_penalty.cpp
   src/PERI-SHPB/shpb_contact_foundation.cpp
   src/PERI-SHPB/shpb_contact_hertz.cpp
+  src/PERI-SHPB/shpb_contact_hertz_interface.cpp
   src/PERI-SHPB/shpb_specimen_surface.cpp)
 target_include_directories(peri_shpb_kernels PUBLIC src/PERI-SHPB ${FFTW3_INCLUDE_DIR})
 target_link_libraries(peri_shpb_kernels PUBLIC ${FFTW3_LIBRARY})

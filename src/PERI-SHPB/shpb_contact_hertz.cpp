@@ -68,17 +68,24 @@ namespace {
 
 }    // namespace
 
-std::unique_ptr<ContactLaw> make_hertz_contact(const std::vector<double> &, const ContactSetting &s)
+double hertz_contact_modulus(const ContactSetting &s, const std::string &law)
 {
   if (!(s.specimen_youngs > 0.0))
-    throw std::invalid_argument("contact hertz needs the specimen's elastic constants "
+    throw std::invalid_argument("contact " + law +
+                                " needs the specimen's elastic constants "
                                 "(keyword 'specimen YOUNGS POISSON')");
-  if (!(s.bar_youngs > 0.0)) throw std::invalid_argument("contact hertz needs the bar's modulus");
+  if (!(s.bar_youngs > 0.0))
+    throw std::invalid_argument("contact " + law + " needs the bar's modulus");
   if (!(s.surface_radius > 0.0))
-    throw std::invalid_argument("contact hertz needs the specimen's surface (keyword 'surface "
-                                "cylinder ...')");
-  const double modulus =
-      contact_modulus(s.bar_youngs, s.bar_poisson, s.specimen_youngs, s.specimen_poisson);
+    throw std::invalid_argument("contact " + law +
+                                " needs the specimen's surface (keyword "
+                                "'surface cylinder ...')");
+  return contact_modulus(s.bar_youngs, s.bar_poisson, s.specimen_youngs, s.specimen_poisson);
+}
+
+std::unique_ptr<ContactLaw> make_hertz_contact(const std::vector<double> &, const ContactSetting &s)
+{
+  const double modulus = hertz_contact_modulus(s, "hertz");
   double ramp = s.ramp;
   if (ramp == 0.0) {
     if (!(s.spacing > 0.0))

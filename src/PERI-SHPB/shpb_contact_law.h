@@ -42,6 +42,10 @@ struct ContactSetting {
 // 1 / E* = (1 - nu1^2) / E1 + (1 - nu2^2) / E2: the contact modulus of two elastic bodies.
 double contact_modulus(double youngs1, double poisson1, double youngs2, double poisson2);
 
+// The contact modulus E* of a Hertz law from the setting (bar and specimen constants), with
+// the checks that the setting has them and a surface radius; `law` names the law in errors.
+double hertz_contact_modulus(const ContactSetting &setting, const std::string &law);
+
 class ContactLaw {
  public:
   virtual ~ContactLaw() = default;

@@ -124,7 +124,11 @@ def test_stiffness_keyword_is_contact_penalty(tmp_path):
 
 BAD = {
     "unknown law": ("contact glue", "unknown contact law 'glue' (known: penalty, foundation, "
-                                    "hertz)"),
+                                    "hertz, hertz/interface)"),
+    "interface K zero": (f"contact hertz/interface 0 {SURFACE}",
+                         "the interface stiffness K must be a finite number > 0"),
+    "interface without specimen": ("contact hertz/interface 1e14 surface cylinder z 0 0 0.005 0 0.005",
+                                   "contact hertz/interface needs the specimen's elastic"),
     "law missing argument": ("contact foundation", "contact foundation: 'output' is not a number; "
                                                    "usage: foundation K"),
     "law argument at the end": ("contact foundation", "contact foundation: missing argument"),

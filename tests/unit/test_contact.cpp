@@ -39,16 +39,18 @@ TEST(ContactLaw, ContactModulusOfSteelOnZrB2SiC)
 TEST(ContactLaw, RegistryNamesArgumentsAndErrors)
 {
   const auto names = contact_law_names();
-  ASSERT_EQ(names.size(), 3u);
+  ASSERT_EQ(names.size(), 4u);
   EXPECT_EQ(names[0], "penalty");
   EXPECT_EQ(contact_law_argument_count("penalty"), 1);
   EXPECT_EQ(contact_law_argument_count("foundation"), 1);
   EXPECT_EQ(contact_law_argument_count("hertz"), 0);
+  EXPECT_EQ(contact_law_argument_count("hertz/interface"), 1);
   try {
     contact_law_argument_count("glue");
     FAIL() << "an unknown law must throw";
   } catch (std::invalid_argument &e) {
-    EXPECT_NE(std::string(e.what()).find("known: penalty, foundation, hertz"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("known: penalty, foundation, hertz, hertz/interface"),
+              std::string::npos);
   }
   const ContactSetting s = paper_setting();
   EXPECT_THROW(create_contact_law("hertz", {1.0}, s), std::invalid_argument);
@@ -62,6 +64,10 @@ TEST(ContactLaw, RegistryNamesArgumentsAndErrors)
   ContactSetting no_surface = s;
   no_surface.surface_radius = 0.0;
   EXPECT_THROW(create_contact_law("hertz", {}, no_surface), std::invalid_argument);
+  EXPECT_THROW(create_contact_law("hertz/interface", {1e14}, no_surface), std::invalid_argument);
+  EXPECT_THROW(create_contact_law("hertz/interface", {1e14}, no_specimen), std::invalid_argument);
+  EXPECT_THROW(create_contact_law("hertz/interface", {0.0}, s), std::invalid_argument);
+  EXPECT_THROW(create_contact_law("hertz/interface", {INFINITY}, s), std::invalid_argument);
 }
 
 TEST(ContactLaw, PenaltyAutomaticStiffnessAndSupport)
@@ -78,7 +84,7 @@ TEST(ContactLaw, PenaltyAutomaticStiffnessAndSupport)
 TEST(ContactLaw, TractionStiffnessEnergyConsistent)
 {
   const ContactSetting s = paper_setting();
-  for (const std::string name : {"penalty", "foundation", "hertz"}) {
+  for (const std::string name : {"penalty", "foundation", "hertz", "hertz/interface"}) {
     auto law = create_contact_law(
         name, name == "hertz" ? std::vector<double>{} : std::vector<double>{3e14}, s);
     EXPECT_EQ(law->traction(-1e-6), 0.0) << name;
@@ -129,6 +135,32 @@ TEST(ContactLaw, HertzLineContactClosedForm)
   EXPECT_NEAR(std::sqrt(4.0 * load * R / (3.14159265358979 * modulus)), a, 1e-4 * a);
   // an elliptical pressure has <x^2> = a^2 / 4
   EXPECT_NEAR(2.0 * std::sqrt(moment / load), a, 1e-3 * a);
+}
+
+// Hertz in series with an interface: the two compliances add (g = p/K + 2R p^2/E*^2), the
+// stiffness at first contact is K, and the law tends to Hertz (stiff K) and to a foundation
+// of stiffness K (soft K)
+TEST(ContactLaw, HertzInterfaceSeriesAndLimits)
+{
+  ContactSetting s = paper_setting();
+  s.ramp = 1e-12;
+  auto hertz = create_contact_law("hertz", {}, s);
+  const double modulus = hertz->coefficients()[0], R = s.surface_radius;
+  for (double k : {1e12, 3e14, 1e17}) {
+    auto law = create_contact_law("hertz/interface", {k}, s);
+    EXPECT_EQ(law->support(), ContactSupport::TrueSurface);
+    EXPECT_DOUBLE_EQ(law->stiffness(1e-300), k);
+    for (double g : {1e-9, 1e-7, 1e-5}) {
+      const double p = law->traction(g);
+      EXPECT_NEAR(p / k + 2.0 * R * p * p / (modulus * modulus), g, 1e-12 * g) << k << " " << g;
+      EXPECT_LT(p, hertz->traction(g));
+      EXPECT_LT(p, k * g);
+    }
+  }
+  auto stiff = create_contact_law("hertz/interface", {1e22}, s);
+  EXPECT_NEAR(stiff->traction(2e-5), hertz->traction(2e-5), 1e-4 * hertz->traction(2e-5));
+  auto soft = create_contact_law("hertz/interface", {1e9}, s);
+  EXPECT_NEAR(soft->traction(2e-5), 1e9 * 2e-5, 1e-4 * 1e9 * 2e-5);
 }
 
 TEST(ContactSolve, PenaltyClosedFormAndLimits)
