@@ -214,8 +214,10 @@ void FixPeriDG::init()
                  correction_name_);
   }
   if (first) {
+    // an occasional list keeps pairs up to its cutoff exactly (no skin): a little beyond
+    // the family's reach, so that partners at the horizon to round-off are in it
     neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL)
-        ->set_cutoff(family_radius());
+        ->set_cutoff(family_radius() * (1.0 + 1e3 * PeriShpb::FAMILY_CUTOFF_TOLERANCE));
     // partners of partial cells lie beyond the horizon: they must exist as ghosts
     comm->cutghostuser = MAX(comm->cutghostuser, family_radius() + neighbor->skin);
   }
@@ -288,10 +290,13 @@ void FixPeriDG::build_family()
   const PeriShpb::QuadratureRule &rule = *quadrature.rule;
   const bool partial = rule.partial_cells();
   const double reach = family_radius();
+  // LAMMPS's own cutoff test for its rule (peri/pmb/rate/compat), else partners at the
+  // horizon to round-off belong to the family (PeriShpb::family_cutoff_sq)
+  const bool exact_cutoff = quadrature.name == "lammps";
   // quadrature weight of partner j seen from i
   auto partner_weight = [&](int i, int j, double rsq) -> double {
     const double delta = horizon[type[i]][type[j]];
-    if (rsq > (partial ? reach * reach : delta * delta)) return 0.0;
+    if (rsq > PeriShpb::family_cutoff_sq(partial ? reach : delta, exact_cutoff)) return 0.0;
     const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
     return rule.weight(xi, sqrt(rsq), delta, cell_size(vfrac[j]), lattice);
   };

@@ -55,6 +55,20 @@ class QuadratureRule {
                         double lattice) const = 0;
 };
 
+// The squared distance up to which a point is in the family: partners at the cutoff to
+// within round-off belong to it. A lattice whose spacing divides the horizon (m = delta/dx a
+// whole number, as the study's resolutions are) has a shell of partners exactly at delta, and
+// |x_j - x_i|^2 computed from positions lands on either side of delta^2 by round-off, pair by
+// pair: without the tolerance the family holds an arbitrary part of that shell (68% of it at
+// dx = 0.3 mm, delta = 1.2 mm). exact = true is LAMMPS's own test, rsq <= cutoff^2, for the
+// compatibility rule.
+constexpr double FAMILY_CUTOFF_TOLERANCE = 1e-9;    // relative, on the distance
+inline double family_cutoff_sq(double cutoff, bool exact)
+{
+  const double c = exact ? cutoff : cutoff * (1.0 + FAMILY_CUTOFF_TOLERANCE);
+  return c * c;
+}
+
 struct Quadrature {
   std::string name;
   std::vector<double> coefficients;    // as given (gauss: the points per axis)

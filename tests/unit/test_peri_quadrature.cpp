@@ -787,3 +787,44 @@ TEST(IsotropicCorrection, MonomialsFollowTheirExponents)
           << p << q;
   EXPECT_EQ(m, QUARTIC_COMPONENTS);
 }
+
+// A spacing that divides the horizon puts a shell of partners exactly at delta. Distances
+// from positions (origin + k dx, as create_atoms makes them) land on either side of delta by
+// round-off; with the family's tolerance every particle gets the whole shell, wherever it
+// sits, and no partner of the next shell.
+TEST(FamilyCutoff, WholeShellAtTheHorizonWhateverTheRoundOff)
+{
+  const double delta = 1.2e-3;
+  // the study's spacings as the decks give them (quick, default, fine)
+  const double spacings[3] = {4e-4, 3e-4, 2.4e-4};
+  for (int m : {3, 4, 5}) {
+    const double dx = spacings[m - 3];
+    int expected = 0;    // lattice points with 0 < i^2 + j^2 + k^2 <= m^2
+    for (int i = -m; i <= m; i++)
+      for (int j = -m; j <= m; j++)
+        for (int k = -m; k <= m; k++) {
+          const int n = i * i + j * j + k * k;
+          if (n > 0 && n <= m * m) expected++;
+        }
+    for (int site = 0; site < 40; site++) {
+      const double origin[3] = {(site % 7) * dx - 0.005, (site / 7) * dx - 0.005, 0.0};
+      int with_tolerance = 0, exact = 0;
+      for (int i = -m - 1; i <= m + 1; i++)
+        for (int j = -m - 1; j <= m + 1; j++)
+          for (int k = -m - 1; k <= m + 1; k++) {
+            if (i == 0 && j == 0 && k == 0) continue;
+            const double xi[3] = {(origin[0] + (i + site % 7) * dx) - (origin[0] + (site % 7) * dx),
+                                  (origin[1] + j * dx) - origin[1], k * dx};
+            const double rsq = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+            if (rsq <= family_cutoff_sq(delta, false)) with_tolerance++;
+            if (rsq <= family_cutoff_sq(delta, true)) exact++;
+          }
+      EXPECT_EQ(with_tolerance, expected) << "m " << m << " site " << site;
+      // LAMMPS's exact test, kept for the compatibility rule, loses part of the shell: at
+      // m = 3, 3 x (1.2e-3 / 3) rounds above 1.2e-3, so the partners (0, 0, +-3) drop out
+      if (m == 3) EXPECT_LT(exact, expected) << "site " << site;
+    }
+  }
+  EXPECT_DOUBLE_EQ(family_cutoff_sq(2.0, true), 4.0);
+  EXPECT_NEAR(family_cutoff_sq(2.0, false), 4.0 * (1 + 2 * FAMILY_CUTOFF_TOLERANCE), 1e-15);
+}
