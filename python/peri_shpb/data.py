@@ -47,7 +47,9 @@ POSITIVE_KEYS = (
 # Gauge-to-specimen distances may be zero (gauge at the bar end) but not negative.
 NON_NEGATIVE_KEYS = ("incident_gauge_distance_m", "transmitted_gauge_distance_m")
 REQUIRED_KEYS = POSITIVE_KEYS + NON_NEGATIVE_KEYS
-OPTIONAL_KEYS = ("strain_rate_per_s",)
+# specimen_flat_angle_deg: the loading angle 2 alpha of a flattened disc (two flats cut across
+# the loading axis); absent or 0 for the plain disc
+OPTIONAL_KEYS = ("strain_rate_per_s", "specimen_flat_angle_deg")
 
 # Bar properties: bar_<property> holds for both bars unless incident_bar_<property> or
 # transmitted_bar_<property> overrides it for one. bar_<property> may be left out when both
@@ -79,6 +81,7 @@ RANGES = {
     "incident_gauge_distance_m": (0.0, 20.0, "m"),
     "transmitted_gauge_distance_m": (0.0, 20.0, "m"),
     "strain_rate_per_s": (1e-2, 1e5, "1/s"),
+    "specimen_flat_angle_deg": (0.0, 60.0, "degrees (the loading angle 2 alpha of the flats)"),
     **{f"{bar}{prop}": limits for bar in ("bar_", "incident_bar_", "transmitted_bar_")
        for prop, limits in _BAR_RANGES.items()},
     # bridge settings; the gain is checked on its magnitude (it may invert the signal)
@@ -212,6 +215,7 @@ class TestSetup:
     incident_gauge_distance_m: float
     transmitted_gauge_distance_m: float
     strain_rate_per_s: Optional[float] = None
+    specimen_flat_angle_deg: Optional[float] = None
     bar_poisson_ratio: Optional[float] = None
     incident_bar_youngs_modulus_Pa: Optional[float] = None
     incident_bar_density_kg_m3: Optional[float] = None
@@ -394,7 +398,7 @@ def _read_setup(json_path: Path):
     for key in REQUIRED_KEYS + OPTIONAL_KEYS + ("bar_poisson_ratio",) + BAR_OVERRIDE_KEYS:
         if key not in raw or (key not in REQUIRED_KEYS and raw[key] is None):
             continue
-        if key in NON_NEGATIVE_KEYS:
+        if key in NON_NEGATIVE_KEYS or key == "specimen_flat_angle_deg":
             kind = "non-negative"
         elif key.endswith("poisson_ratio"):
             kind = "poisson"

@@ -119,7 +119,8 @@ def plot_fig9_stress(reduction: Reduction, path, dpi: int = 150) -> Path:
             label=r"$\sigma_{ST}$, " + LOAD_LABELS[reduction.options.load])
     for force, label, colour in ((reduction.P1_N, "from P1 (incident face)", "tab:blue"),
                                  (reduction.P2_N, "from P2 (transmitted face)", "tab:green")):
-        ax.plot(t_us[shown], splitting_stress_MPa(force, diameter, thickness)[shown], lw=1.1,
+        ax.plot(t_us[shown], splitting_stress_MPa(force, diameter, thickness,
+                                                  reduction.specimen_flat_angle_deg)[shown], lw=1.1,
                 color=colour, ls="--", zorder=2, label=r"$2P/(\pi D B)$ " + label)
     peak_us = reduction.time_to_peak_s * 1e6
     ax.plot([peak_us], [reduction.peak_stress_MPa], "o", color="tab:orange",

@@ -164,6 +164,7 @@ class Reduction:
     alignment: dict = field(default_factory=dict)    # {"incident_bar": BarAlignment, ...}
     options: ReductionOptions = field(default_factory=lambda: ReductionOptions())
     specimen_geometry_m: Tuple[float, float] = (math.nan, math.nan)   # D, B of Eq. 2.3
+    specimen_flat_angle_deg: float | None = None     # loading angle 2 alpha of a flattened disc
 
 
 def _finite_or_none(value):
@@ -185,9 +186,23 @@ def interface_forces(incident, reflected, transmitted, area_m2, youngs_modulus_P
     return p1, p2
 
 
-def splitting_stress_MPa(load_N, specimen_diameter_m, specimen_thickness_m):
-    """Eq. 2.3, sigma_ST = 2P/(pi D B), in MPa."""
-    return 2.0 * np.asarray(load_N) / (math.pi * specimen_diameter_m * specimen_thickness_m) / 1e6
+def flattened_disc_factor(loading_angle_deg: float | None) -> float:
+    """The centre tensile stress of a disc loaded over an arc 2 alpha, in units of 2P/(pi D B):
+    Hondros's solution for a uniform radial pressure on the arc, (sin 2 alpha - alpha) / alpha,
+    which is 1 for a line load (alpha -> 0) and falls as 1 - 4 alpha^2 / 3. For a flattened
+    disc the arc is the one its flats subtend."""
+    alpha = 0.5 * math.radians(loading_angle_deg or 0.0)
+    if alpha < 1e-6:
+        return 1.0 - 4.0 * alpha * alpha / 3.0
+    return (math.sin(2.0 * alpha) - alpha) / alpha
+
+
+def splitting_stress_MPa(load_N, specimen_diameter_m, specimen_thickness_m,
+                         flat_angle_deg: float | None = None):
+    """Eq. 2.3, sigma_ST = 2P/(pi D B), in MPa; for a flattened disc of loading angle
+    2 alpha = flat_angle_deg, times flattened_disc_factor."""
+    return (2.0 * np.asarray(load_N) / (math.pi * specimen_diameter_m * specimen_thickness_m)
+            / 1e6 * flattened_disc_factor(flat_angle_deg))
 
 
 def equilibrium_ratio(p1, p2, guard_fraction: float = 0.05):
@@ -520,7 +535,8 @@ def reduce_test(test: ShpbTest, options: Optional[ReductionOptions] = None) -> R
                               incident_bar.youngs_modulus_Pa, transmitted_bar.area_m2,
                               transmitted_bar.youngs_modulus_Pa)
     load = {"mean": 0.5 * (p1 + p2), "transmitted": p2, "incident": p1}[options.load]  # Eq 2.2
-    stress = splitting_stress_MPa(load, setup.specimen_diameter_m, setup.specimen_thickness_m)
+    stress = splitting_stress_MPa(load, setup.specimen_diameter_m, setup.specimen_thickness_m,
+                                  setup.specimen_flat_angle_deg)
     ratio = equilibrium_ratio(p1, p2, options.equilibrium_guard_fraction)
 
     in_passage = np.nonzero((grid >= first_passage[0]) & (grid <= first_passage[1]))[0]
@@ -567,6 +583,7 @@ def reduce_test(test: ShpbTest, options: Optional[ReductionOptions] = None) -> R
         loading_branch_s=branch_span, force_imbalance_rms=imbalance, transmitted_lag_s=lag,
         alignment=alignment, options=options,
         specimen_geometry_m=(setup.specimen_diameter_m, setup.specimen_thickness_m),
+        specimen_flat_angle_deg=setup.specimen_flat_angle_deg,
     )
 
 

@@ -85,6 +85,16 @@ def specimen_size(log: str, where: Path) -> tuple[float, float]:
     return 2.0 * radius, hi - lo
 
 
+def flat_angle(log: str) -> float | None:
+    """The loading angle 2 alpha (degrees) of a flattened disc: the 'flat' keyword of the
+    last substituted fix shpb/bar command of the log (None: a plain disc)."""
+    found = re.findall(rf"^fix\s+\S+\s+\S+\s+shpb/bar\b.*?\bflat\s+({_NUMBER})", log, re.M)
+    if not found:
+        return None
+    value = float(found[-1])
+    return value if value > 0 else None
+
+
 def law_rate(log: str) -> float | None:
     """The strain rate the G_c law was evaluated at, the deck's `rate` (None if not found)."""
     found = re.findall(rf"^pair_style\s+peri/pmb/rate\b.*\brate\s+constant\s+({_NUMBER})", log,
@@ -134,6 +144,7 @@ def load_run(directory, rate: float | None = None, stride: int = STRIDE) -> Shpb
     if not same:
         bars.update(bar_keys("transmitted_bar_", transmitted))
     setup = TestSetup(specimen_diameter_m=diameter, specimen_thickness_m=thickness,
+                      specimen_flat_angle_deg=flat_angle(log),
                       incident_gauge_distance_m=incident["gauge_distance_m"],
                       transmitted_gauge_distance_m=transmitted["gauge_distance_m"],
                       strain_rate_per_s=rate if rate is not None else law_rate(log), **bars)
