@@ -52,7 +52,8 @@ def main(argv=None):
         for m in args.m:
             dx = args.horizon / m
             r = run(law, dx, 0.0, 0.0, out, args.ranks,
-                    dict(horizon=args.horizon * 1.00003, dg=args.dg))  # as 3.0001 dx
+                    dict(horizon=args.horizon * 1.00003, dg=args.dg,  # as 3.0001 dx
+                         gc=args.gc, amp=args.amp))
             r.update(m=m, horizon=args.horizon)
             group.append(r)
             change = ""

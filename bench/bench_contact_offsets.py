@@ -27,6 +27,13 @@ DECK = ROOT / "examples" / "brazil" / "in.brazil_53.61"
 INCLUDE = ROOT / "examples" / "brazil" / "brazil.include"
 OFFSETS = [(0.0, 0.0), (0.0, 0.25), (0.0, 0.5), (0.5, 0.0)]
 
+# The G_c and pulse of the test these benchmarks hold fixed: in.brazil_53.61 as the original
+# model (penalty contact, horizon 3 dx, dx 0.4 mm) calibrated it, the values the figures of
+# doc/fix_shpb_bar.rst and doc/study.rst were measured with (the deck now carries the
+# calibration of the objective model)
+REFERENCE_GC = 2565.63        # J/m^2
+REFERENCE_AMP = 310.938e6     # Pa
+
 
 def run(law: str, dx: float, ox: float, oy: float, out: Path, ranks: int, extra: dict):
     tag = "".join(f"_{k}{v}".replace(" ", "-") for k, v in sorted(extra.items()) if v)
@@ -49,6 +56,10 @@ def add_run_arguments(parser):
     parser.add_argument("--dg", default="",
                         help='keywords of fix peri/dg, e.g. "quadrature gauss 3 correction '
                              'isotropic" (default: its defaults)')
+    parser.add_argument("--gc", type=float, default=REFERENCE_GC,
+                        help=f"G_c held fixed, J/m^2 (default {REFERENCE_GC:g})")
+    parser.add_argument("--amp", type=float, default=REFERENCE_AMP,
+                        help=f"incident pulse amplitude held fixed, Pa (default {REFERENCE_AMP:g})")
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--json", type=Path)
     parser.add_argument("--out", type=Path, help="keep the runs here")
@@ -71,7 +82,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     out = args.out or Path(tempfile.mkdtemp(prefix="bench_contact_"))
     extra = dict(horizon=args.horizon, foundation_k=args.foundation_k,
-                 contact_spread=args.spread, dg=args.dg)
+                 contact_spread=args.spread, dg=args.dg, gc=args.gc, amp=args.amp)
     rows = []
     print(f"{'law':>10} {'dx mm':>6} {'ox':>5} {'oy':>5} {'peak MPa':>9} {'rate 1/s':>9} "
           f"{'wall s':>7}", flush=True)

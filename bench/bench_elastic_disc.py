@@ -38,7 +38,10 @@ def main(argv=None):
         for dg in args.dg:
             work = out / f"{law}_{dg.replace(' ', '-') or 'defaults'}"
             run_deck(ROOT / "examples/brazil/in.brazil_53.61", work,
-                     dict(contact_law=law, dg=dg, gc=1e7, tmax=30e-6, tpost=0, ndump=10 ** 9,
+                     # the pulse of the original calibration (bench_contact_offsets), horizon
+                     # 3 dx: the model the documented slopes were measured with
+                     dict(contact_law=law, dg=dg, gc=1e7, amp=310.938e6, horizon=0,
+                          tmax=30e-6, tpost=0, ndump=10 ** 9,
                           gauge_reading="ends",
                           dx=args.dx, include=ROOT / "examples/brazil/brazil.include"),
                      quiet=True)

@@ -3,12 +3,12 @@
 pulse and G_c that give a test's measured strain rate and peak) for the same tests at two or
 more resolutions at one horizon and contact; prints each inverted G_c and their ratio.
 
-Usage: bench/bench_gc_resolutions.py [--resolutions default medium] [--rates 13.48 53.61]
+Usage: bench/bench_gc_resolutions.py [--resolutions quick default fine] [--rates 13.48 53.61]
                                      [--horizon 1.2e-3] [--contact hertz] [--out DIR]
                                      [--start-scale S] [--jobs J]
---start-scale multiplies the study's starting G_c (made for the penalty contact at the
-default resolution); the Hertz contact needs a few times more. Runs are cached in
-DIR/runs as the study's are. At dx = 0.3 mm an inversion takes 5-9 runs of 1.5-2.5 min.
+--start-scale multiplies the study's starting G_c (study.STARTS, per resolution). Runs are
+cached in DIR/runs as the study's are. An inversion takes 2-4 runs: at dx = 0.3 mm (m = 4)
+of 15-25 s, at 0.24 mm (m = 5) of 1-2.5 min, two at a time on 2 cores.
 """
 
 import argparse
@@ -25,7 +25,7 @@ from peri_shpb.study import Progress, RunCache, best_run, inversion_stage  # noq
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--resolutions", nargs="+", default=["default", "medium"])
+    parser.add_argument("--resolutions", nargs="+", default=["quick", "default", "fine"])
     parser.add_argument("--rates", nargs="+", type=float, default=[13.48, 53.61])
     parser.add_argument("--horizon", type=float, default=1.2e-3)
     parser.add_argument("--contact", default="hertz")

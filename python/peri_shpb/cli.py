@@ -242,15 +242,22 @@ def add_resolution_option(parser, default: str):
 
 def add_discretisation_options(parser):
     """--horizon and --contact: the rest of the discretisation besides the spacing."""
-    from .simulate import CONTACTS
+    from .simulate import CONTACTS, DEFAULT_CONTACT, DEFAULT_HORIZON_M, parse_horizon
 
-    parser.add_argument("--horizon", type=float, metavar="H",
-                        help="peridynamic horizon in m, held fixed whatever the resolution "
-                             "(default: 3 particle spacings)")
-    parser.add_argument("--contact", choices=list(CONTACTS), default="penalty",
-                        help="bar-specimen contact: penalty (on particle centres, the original) "
-                             "or hertz (Hertz's line contact on the disc's true surface; "
-                             "doc/fix_shpb_bar.rst) (default: penalty)")
+    def horizon_type(text):
+        try:
+            return parse_horizon(text)
+        except PeriShpbError as e:
+            raise argparse.ArgumentTypeError(str(e)) from None
+
+    parser.add_argument("--horizon", type=horizon_type, default=DEFAULT_HORIZON_M, metavar="H",
+                        help="peridynamic horizon in m, held fixed whatever the resolution, or "
+                             "3dx for 3 particle spacings, the original model's horizon that "
+                             f"moves with the grid (default: {DEFAULT_HORIZON_M:g})")
+    parser.add_argument("--contact", choices=list(CONTACTS), default=DEFAULT_CONTACT,
+                        help="bar-specimen contact: hertz (Hertz's line contact on the disc's "
+                             "true surface; doc/fix_shpb_bar.rst) or penalty (on particle "
+                             f"centres, the original) (default: {DEFAULT_CONTACT})")
 
 
 def discretisation_arguments(args) -> dict:
@@ -380,7 +387,7 @@ def add_compare_command(subparsers):
     parser = subparsers.add_parser(
         "compare", help="measured data against the baseline model: features and waveforms",
         description="Simulate every test of DATA (test directories and/or tests.csv) with the "
-                    "baseline model (G_c = 43.80 J/m^2, E = 500 GPa, stiff contact, no bar "
+                    "baseline model (G_c = 43.80 J/m^2, E = 500 GPa, Hertz contact, no bar "
                     "dispersion), driven by its measured incident wave where it has one; "
                     "writes DIR/compare.json, DIR/compare.md and DIR/figures/.")
     parser.add_argument("data", metavar="DATA", type=Path, help="test set directory")

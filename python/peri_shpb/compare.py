@@ -2,7 +2,8 @@
 
 DATA is a test set in the measured-data format (test directories with waveforms and/or a
 tests.csv summary). Every test is simulated with the baseline model (rate-independent
-G_c = 43.80 J/m^2, the nominal specimen modulus, stiff contact, non-dispersive bars):
+G_c = 43.80 J/m^2, the nominal specimen modulus, the Hertz contact without interface
+compliance, non-dispersive bars):
 
 - a test with waveforms is driven by its own incident wave (simulate --incident); its
   features (features.py) and waveform residuals are set beside the measured ones;
@@ -161,7 +162,7 @@ def compare(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         rows = list(pool.map(one, work))
     report = {"baseline": {"material": BASELINE_MATERIAL, "gc_J_m2": BASELINE_GC,
-                           "specimen_modulus_GPa": 500.0, "contact": "fix shpb/bar default",
+                           "specimen_modulus_GPa": 500.0, "contact": "hertz, no interface compliance",
                            "bar_dispersion": False},
               "resolution": resolution, "tests": rows,
               "summary": {key: summarise(rows, key) for key in FEATURES}}
@@ -174,7 +175,7 @@ def compare(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
 
 def markdown(report: dict) -> str:
     lines = [f"# Measured data against the baseline model ({report['resolution']} resolution)",
-             "", "Baseline: G_c = 43.80 J/m^2 at every rate, E = 500 GPa, stiff contact, "
+             "", "Baseline: G_c = 43.80 J/m^2 at every rate, E = 500 GPa, Hertz contact, "
              "non-dispersive bars. Differences are (simulated - measured) / measured.", "",
              "| test | " + " | ".join(FEATURES) + " |", "|---" * (len(FEATURES) + 1) + "|"]
     for row in report["tests"]:

@@ -45,11 +45,15 @@ def __getattr__(name):
         return include_path()
     raise AttributeError(name)
 
-# particle spacing (m) of the disc, shared with `study`; the horizon is 3 dx unless given
-# (--horizon). Particles:
-# quick 3 487, default 6 357, medium 14 909, fine 26 397, paper 119 170 (the paper used 120 000
-# elements); medium is 4 spacings to the default horizon of 1.2 mm (--horizon 1.2e-3).
-RESOLUTIONS = {"quick": 5e-4, "default": 4e-4, "medium": 3e-4, "fine": 2.5e-4, "paper": 1.5e-4}
+# particle spacing (m) of the disc, shared with `study`. At the default horizon of 1.2 mm they
+# are m = 3, 4 and 5 spacings to the horizon (quick, default, fine; 6 357, 14 909 and 28 581
+# particles); paper is the paper's element count (119 170 particles, it used 120 000). The
+# study's calibrated G_c is converged in the grid from m = 4 on, at whole m (doc/study.rst).
+RESOLUTIONS = {"quick": 4e-4, "default": 3e-4, "fine": 2.4e-4, "paper": 1.5e-4}
+
+# the horizon held fixed under refinement (m); None anywhere below means 3 spacings, the
+# horizon of the original model, which moves with the grid (--horizon 3dx)
+DEFAULT_HORIZON_M = 1.2e-3
 
 BAR = dict(bar_youngs_modulus_Pa=190e9, bar_density_kg_m3=7850.0, bar_diameter_m=0.019)
 SPECIMEN = dict(specimen_diameter_m=0.010, specimen_thickness_m=0.005)
@@ -61,14 +65,32 @@ BASELINE_MATERIAL = "ZrB2-SiC-static"
 BASELINE_GC = 43.80                  # J/m^2
 
 
-# bar-specimen contacts a run can use (fix shpb/bar contact; doc/fix_shpb_bar.rst): the
-# original penalty on particle centres, or Hertz's line contact on the disc's true surface
-CONTACTS = ("penalty", "hertz")
+# bar-specimen contacts a run can use (fix shpb/bar contact; doc/fix_shpb_bar.rst): Hertz's
+# line contact on the disc's true surface (the default, independent of where lattice rows
+# meet the bars), or the original penalty on particle centres
+CONTACTS = ("hertz", "penalty")
+DEFAULT_CONTACT = "hertz"
+
+
+def horizon_of(dx: float, horizon: float | None) -> float:
+    """The horizon in m of a discretisation (None: 3 spacings)."""
+    return 3 * dx if horizon is None else horizon
+
+
+def parse_horizon(text: str) -> float | None:
+    """--horizon: a length in m, or '3dx' for the original 3 spacings."""
+    if str(text).strip().lower() == "3dx":
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        raise PeriShpbError(f"--horizon {text}: give the horizon in m (e.g. 1.2e-3) or 3dx "
+                            "(3 particle spacings)") from None
 
 
 def discretisation_variables(dx: float, horizon: float | None, contact: str) -> dict:
-    """brazil.include's variables of a discretisation: spacing, horizon (None: 3 dx),
-    contact law; checked, so that a bad value fails before any run."""
+    """brazil.include's variables of a discretisation: spacing, horizon (None: 3 dx, deck
+    value 0), contact law; checked, so that a bad value fails before any run."""
     if contact not in CONTACTS:
         raise PeriShpbError(f"unknown contact '{contact}': use {', '.join(CONTACTS)}")
     if horizon is not None:
@@ -78,16 +100,18 @@ def discretisation_variables(dx: float, horizon: float | None, contact: str) -> 
         if horizon < 1.0 * dx:
             raise PeriShpbError(f"--horizon {horizon:g} m is below the spacing {dx:g} m: a "
                                 "particle would have no bonds")
-    return dict(dx=dx, horizon=horizon or 0, contact_law=contact)
+    return dict(dx=dx, horizon=0 if horizon is None else horizon, contact_law=contact)
 
 
 def discretisation_tag(resolution: str, horizon: float | None, contact: str) -> str:
     """The name of a discretisation's run directory: the resolution, then what differs from
-    the default (horizon 3 dx, penalty contact)."""
+    the default (horizon DEFAULT_HORIZON_M, contact DEFAULT_CONTACT)."""
     tag = resolution
-    if horizon is not None:
+    if horizon is None:
+        tag += "-h3dx"
+    elif horizon != DEFAULT_HORIZON_M:
         tag += f"-h{horizon * 1e3:g}mm"
-    if contact != "penalty":
+    if contact != DEFAULT_CONTACT:
         tag += f"-{contact}"
     return tag
 
@@ -156,9 +180,10 @@ EFFECTS = {e.name: e for e in (
     Effect("specimen_modulus", "GPa", "the specimen's Young's modulus E", "youngs",
            lambda v, dx: v * 1e9, 0.0),
     Effect("contact_compliance", "GPa/mm",
-           "a compliant bar-specimen interface of normal stiffness k (stress per opening); "
-           "the contact's force density per penetration is k / dx", "contact",
-           lambda v, dx: v * 1e12 / dx, 0.0),
+           "a compliant bar-specimen interface of normal stiffness k (stress per opening) in "
+           "series with the contact (fix shpb/bar contact hertz/interface; with the penalty "
+           "contact a force density k / dx per penetration)", "interface_k",
+           lambda v, dx: v * 1e12, 0.0),
     Effect("bar_dispersion", "mm",
            "Pochhammer-Chree dispersion in both bars, for an effective diameter d", "disp_d",
            lambda v, dx: v * 1e-3, 0.0),
@@ -218,8 +243,8 @@ def assemble_test(workdir: Path, rate: float | None, stride: int = 5) -> ShpbTes
 
 def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: int,
              duration: float, tmax: float, material: str, quiet: bool,
-             effects: dict | None = None, horizon: float | None = None,
-             contact: str = "penalty") -> RunResult:
+             effects: dict | None = None, horizon: float | None = DEFAULT_HORIZON_M,
+             contact: str = DEFAULT_CONTACT) -> RunResult:
     variables = dict(rate=rate, amp=amplitude, dur=duration, tmax=tmax,
                      material=material, include=include_path(),
                      **discretisation_variables(dx, horizon, contact),
@@ -255,7 +280,7 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
              amplitude: float | None = None, duration: float = 100e-6,
              tmax: float | None = None, material: str = "ZrB2-SiC", tolerance: float = 0.02,
              max_runs: int = 6, quiet: bool = False, effects: dict | None = None,
-             horizon: float | None = None, contact: str = "penalty") -> RunResult:
+             horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT) -> RunResult:
     """Run the test at `rate`, adjusting the pulse amplitude until the specimen gauge's strain
     rate is within `tolerance` of it; `out` ends up holding the final run in the measured-data
     format plus summary.json, the deck, the log and damage dumps. `effects` ({name: value},
@@ -293,7 +318,7 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
     # DIR is a test in the measured-data format too, as a lab would hand it over
     write_test(out, load_run(best.directory, rate))
     info = dict(best.summary, resolution=resolution, particle_spacing_m=dx,
-                horizon_m=horizon or 3 * dx, contact=contact,
+                horizon_m=horizon_of(dx, horizon), contact=contact,
                 particles=best.particles, bonds=best.bonds, pulse_amplitude_Pa=best.amplitude_Pa,
                 pulse_duration_s=duration, target_strain_rate_per_s=rate,
                 effects={n: dict(value=v, unit=EFFECTS[n].unit)
@@ -373,8 +398,8 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
                       material: str = BASELINE_MATERIAL, rate: float | None = None,
                       effects: dict | None = None, quiet: bool = False,
                       tpost: float = 0.0, tmax: float | None = None,
-                      tmin: float = 0.0, horizon: float | None = None,
-                      contact: str = "penalty") -> dict:
+                      tmin: float = 0.0, horizon: float | None = DEFAULT_HORIZON_M,
+                      contact: str = DEFAULT_CONTACT) -> dict:
     """One run of a measured test, driven by its own incident wave: OUT gets the simulated
     test in the measured-data format and comparison.json (features of both, waveform
     residuals). The run stops `tpost` after the disc has failed (but not before `tmin`), or
@@ -410,7 +435,7 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
                   "residuals": waveform_residuals(measured, simulated),
                   "strain_rate_of_gc_law_per_s": rate, "material": material,
                   "effects": effects or {}, "resolution": resolution,
-                  "horizon_m": horizon or 3 * dx, "contact": contact, "wall_s": wall,
+                  "horizon_m": horizon_of(dx, horizon), "contact": contact, "wall_s": wall,
                   "pulse_duration_s": duration}
     (out / "comparison.json").write_text(jsonio.dumps(comparison, indent=2) + "\n")
     return comparison

@@ -41,8 +41,8 @@ from .errors import PeriShpbError
 from .lammps import run_deck
 from .reduce import summary_dict
 from .resources import examples_dir
-from .simulate import (BASELINE_GC, discretisation_tag, discretisation_variables, log_counts,
-                       reduce_run, spacing)
+from .simulate import (BASELINE_GC, DEFAULT_CONTACT, DEFAULT_HORIZON_M, discretisation_tag,
+                       discretisation_variables, horizon_of, log_counts, reduce_run, spacing)
 
 
 def deck_dir() -> Path:
@@ -194,7 +194,7 @@ class RunCache:
     """Runs of the study, each in its own directory, reused when already done."""
 
     def __init__(self, root: Path, resolution: str, ranks: int, progress: Progress,
-                 horizon: float | None = None, contact: str = "penalty",
+                 horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT,
                  extra_variables: dict | None = None):
         self.root, self.resolution, self.ranks, self.progress = Path(root), resolution, ranks, \
             progress
@@ -284,7 +284,8 @@ def best_run(runs: list[Run], test: StudyTest) -> Run:
 # strength goes like sqrt(G_c)) and a pulse of PULSE_START per 1/s of the test's rate, both
 # read off earlier studies at that resolution (finer ones start from 'default'). Only a
 # start: the iteration owns the answer, the start only sets how many runs it takes.
-STARTS = {"quick": (2100.0, 10e6), "default": (551.0, 5.8e6)}
+# (hertz contact, horizon 1.2 mm: m = 3, 4, 5 spacings to it)
+STARTS = {"quick": (1100.0, 6.0e6), "default": (1750.0, 6.2e6), "fine": (1850.0, 6.3e6)}
 PRIOR_JACOBIAN = np.array([[1.0, 0.0],     # d ln rate / d (ln pulse, ln G_c)
                            [0.3, 0.45]])   # d ln peak / d (ln pulse, ln G_c)
 
@@ -434,8 +435,8 @@ class StudyOptions:
     quiet: bool = False
     figures: bool = True
     diagnose: str | None = None      # resolution of a diagnosis of the data (None: none)
-    horizon: float | None = None     # m; None: 3 spacings
-    contact: str = "penalty"         # bar-specimen contact (simulate.CONTACTS)
+    horizon: float | None = DEFAULT_HORIZON_M   # m; None: 3 spacings
+    contact: str = DEFAULT_CONTACT              # bar-specimen contact (simulate.CONTACTS)
 
 
 @dataclass
@@ -488,7 +489,7 @@ def run_study(options: StudyOptions) -> dict:
     progress = Progress(options.quiet)
     cache = RunCache(out, options.resolution, options.ranks, progress, options.horizon,
                      options.contact)
-    horizon = options.horizon or 3 * dx
+    horizon = horizon_of(dx, options.horizon)
     results = [TestResult(t) for t in tests]
     timings = {}
     progress.say(f"study: {len(tests)} tests ({', '.join(t.label for t in tests)} 1/s), "

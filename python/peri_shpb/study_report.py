@@ -12,7 +12,7 @@ from . import fracture
 from .data import load_test
 from .dump import dump_series, read_dump
 from .reduce import ReductionOptions, reduce_test
-from .simulate import BASELINE_GC
+from .simulate import BASELINE_GC, horizon_of
 
 RADIUS_M = 0.005
 THICKNESS_M = 0.005
@@ -165,11 +165,20 @@ def fig_strain(path, test, red):
     _save(fig, path)
 
 
+def face_layer(z, dx):
+    """The particles of the top lattice layer: the highest layer holding at least 3/4 of
+    the median layer's particles. Loose particles may have flown above it (so not z.max()),
+    and after a violent split they can be more than a few percent of the disc (so not a
+    percentile either)."""
+    layer = np.round(np.asarray(z, dtype=float) / dx).astype(int)    # the decks' lattice: z = k dx
+    counts = np.bincount(layer - layer.min())
+    full = np.nonzero(counts >= 0.75 * np.median(counts[counts > 0]))[0][-1] + layer.min()
+    return layer == full
+
+
 def face_view(ax, cols, dx, title):
     """Damage on the loaded face z = B (the face the paper photographs)."""
-    z = cols["z"]
-    # the face layer: loose particles may have flown above it, so not z.max()
-    top = np.abs(z - np.percentile(z, 97)) < 0.5 * dx
+    top = face_layer(cols["z"], dx)
     ax.set_aspect("equal")
     ax.set_xlim(-5.3, 5.3)
     ax.set_ylim(-5.3, 5.3)
@@ -234,7 +243,7 @@ def write_report(out: Path, options, results, law, loo_laws, dx, timings, data_l
     baseline = [r.baseline[0] for r in results]
     fitted = [r.fitted for r in results]
     loo = [r.loo for r in results]
-    horizon = options.horizon or 3 * dx
+    horizon = horizon_of(dx, options.horizon)
     scale = horizon / PAPER_HORIZON_M
     sensitivity = []                 # d ln peak / d ln G_c, from each test's inversion runs
     for r in results:
@@ -358,9 +367,10 @@ def critical_stretch(gc: float, horizon: float, bulk_modulus: float = 500e9 / 1.
     return math.sqrt(5.0 * gc / (9.0 * bulk_modulus * horizon))
 
 
-def gc_sentence(ratios, horizon_ratio: float) -> str:
+def gc_sentence(ratios, horizon_ratio: float, spacings_per_horizon: float) -> str:
     """What the inverted G_c says against Eq 4.1, measured against the horizon scaling."""
     lo, hi = min(ratios), max(ratios)
+    median = float(np.median(ratios))
     text = (f"The inverted G_c is {lo:.2f} to {hi:.2f} times Eq 4.1. If the disc's strength "
             "were set by the critical stretch alone, the same peaks would call for G_c in "
             f"proportion to the horizon, {horizon_ratio:.2f} times Eq 4.1 here. ")
@@ -372,8 +382,18 @@ def gc_sentence(ratios, horizon_ratio: float) -> str:
     elif lo > 2.0 * horizon_ratio:
         text += ("The inversion needs more than that: this discretisation is weaker per unit "
                  "critical stretch than the paper's mesh (the contacts crush early)")
+    elif abs(median / horizon_ratio - 1) <= 0.25:
+        text += (f"The inversion follows that scaling: the median ratio is {median:.2f}, "
+                 f"{100 * (median / horizon_ratio - 1):+.0f}% from it, so that the critical "
+                 "stretches here and in the paper (the last two columns) nearly coincide and "
+                 "the fit times δ_paper/δ is close to Eq 4.1 (only a study at other horizons "
+                 "can show whether the scaling holds in general)")
     else:
         text += "The inversion agrees with that scaling within a factor of two"
+    if spacings_per_horizon >= 3.999 and abs(spacings_per_horizon - round(spacings_per_horizon)) < 1e-3:
+        return text + (". At a fixed horizon and 4 or more spacings to it, the calibrated G_c "
+                       "is converged in the grid (doc/study.rst); it is a parameter of the model "
+                       "at its horizon, and Eq 4.1 belongs to the paper's.")
     return text + (". A calibrated G_c is therefore a parameter of the model at its horizon "
                    "and grid, not the material's fracture energy: it must be calibrated again "
                    "when either changes, and Eq 4.1 cannot be carried over from LS-DYNA's DG "
@@ -498,7 +518,7 @@ def markdown(study, tests, timings, law, scale, summaries, gc_baseline, figure_f
            "s0 = sqrt(5 G_c / (9 K δ)) (Eq 3.5, K = 333 GPa) is the critical stretch each G_c "
            f"gives at its horizon: {horizon * 1e3:.2f} mm here, {paper_delta * 1e3:.3f} mm in "
            "the paper (1.01 times the diagonal of its 120 000 elements).", "",
-           gc_sentence(ratios, horizon / paper_delta), "",
+           gc_sentence(ratios, horizon / paper_delta, horizon / dx), "",
            curvature_sentence(rows, fit), ""]
 
     md += ["## 4. Re-simulation with the fitted law and leave-one-out", "",

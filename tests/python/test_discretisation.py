@@ -18,7 +18,7 @@ def test_variables_of_a_discretisation():
 
 
 @pytest.mark.parametrize("horizon, contact, message", [
-    (1.2e-3, "glue", "unknown contact 'glue': use penalty, hertz"),
+    (1.2e-3, "glue", "unknown contact 'glue': use hertz, penalty"),
     (1.2, "hertz", "give the horizon in m"),             # mm given for m
     (float("nan"), "hertz", "give the horizon in m"),
     (-1e-3, "penalty", "give the horizon in m"),
@@ -33,8 +33,26 @@ def test_run_directories_keep_discretisations_apart():
     tags = {discretisation_tag("default", h, c)
             for h in (None, 1.2e-3, 0.6e-3) for c in ("penalty", "hertz")}
     assert len(tags) == 6
-    assert discretisation_tag("default", None, "penalty") == "default"   # old caches still fit
-    assert discretisation_tag("quick", 1.2e-3, "hertz") == "quick-h1.2mm-hertz"
+    # the name says what differs from the default discretisation (1.2 mm, hertz)
+    assert discretisation_tag("default", 1.2e-3, "hertz") == "default"
+    assert discretisation_tag("quick", None, "penalty") == "quick-h3dx-penalty"
+    assert discretisation_tag("quick", 0.6e-3, "hertz") == "quick-h0.6mm"
+
+
+def test_the_default_discretisation_is_the_objective_one():
+    """A fixed horizon of 1.2 mm and the Hertz contact, unless the user asks for the original
+    model (--horizon 3dx --contact penalty)."""
+    from peri_shpb.simulate import DEFAULT_CONTACT, DEFAULT_HORIZON_M, RESOLUTIONS
+
+    parser = cli.build_parser()
+    args = parser.parse_args(["simulate", "--rate", "13.48", "--out", "x"])
+    assert (args.horizon, args.contact) == (DEFAULT_HORIZON_M, DEFAULT_CONTACT) == (1.2e-3, "hertz")
+    # the named resolutions are whole numbers of spacings to the default horizon
+    assert [round(DEFAULT_HORIZON_M / RESOLUTIONS[n], 9) for n in ("quick", "default", "fine")] \
+        == [3, 4, 5]
+    args = parser.parse_args(["study", "--out", "x", "--horizon", "3dx", "--contact", "penalty"])
+    assert (args.horizon, args.contact) == (None, "penalty")
+    assert discretisation_variables(4e-4, args.horizon, args.contact)["horizon"] == 0
 
 
 @pytest.mark.parametrize("argv, message", [
@@ -49,6 +67,13 @@ def test_cli_refuses_a_bad_horizon_before_running(tmp_path, capsys, argv, messag
     assert message in capsys.readouterr().err
 
 
+def test_cli_refuses_a_horizon_that_is_neither_a_length_nor_3dx(capsys):
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["simulate", "--rate", "13.48", "--out", "x", "--horizon", "3 dx"])
+    assert stop.value.code == 2
+    assert "give the horizon in m (e.g. 1.2e-3) or 3dx" in capsys.readouterr().err
+
+
 def test_cli_refuses_an_unknown_contact(capsys):
     with pytest.raises(SystemExit) as stop:
         cli.main(["simulate", "--rate", "13.48", "--out", "x", "--contact", "glue"])
@@ -60,7 +85,7 @@ def test_a_resolution_is_a_name_or_a_spacing_in_metres():
     from peri_shpb.errors import PeriShpbError
     from peri_shpb.simulate import RESOLUTIONS, spacing
 
-    assert spacing("medium") == RESOLUTIONS["medium"]
+    assert spacing("fine") == RESOLUTIONS["fine"]
     # a convergence study at a fixed horizon needs spacings between the names (m = 5 at 1.2 mm)
     assert spacing("2.4e-4") == 2.4e-4
     for bad, message in (("0.24", "a spacing in mm given for m?"), ("1e-6", "between"),

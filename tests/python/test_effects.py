@@ -14,7 +14,7 @@ def test_every_effect_parses_and_maps_to_its_deck_variable():
     assert effects == {"rate_gc_linear": 27.13, "specimen_modulus": 450.0,
                        "contact_compliance": 10.0, "bar_dispersion": 19.0}
     assert effect_variables(effects, dx) == pytest.approx(
-        {"gc_a": 27.13, "youngs": 450e9, "contact": 10e12 / dx, "disp_d": 0.019})
+        {"gc_a": 27.13, "youngs": 450e9, "interface_k": 10e12, "disp_d": 0.019})
     assert effect_variables(parse_effects(["rate_gc_power=0.8"]), dx) == {"gc_n": 0.8}
     assert parse_effects(["rate_gc_linear=0"]) == {"rate_gc_linear": 0.0}   # a = 0 is allowed
     assert set(EFFECTS) == {"rate_gc_linear", "rate_gc_power", "specimen_modulus",

@@ -70,3 +70,17 @@ def test_damage_onset_reports_the_first_damaged_frame_and_where():
     centre = np.where(x ** 2 + y ** 2 < (0.1 * R) ** 2, 0.5, 0.0)
     assert fracture.damage_onset([(5, {"x": x, "y": y, "damage": centre})], R)[1] < 0.1
     assert fracture.damage_onset(frames[:1], R) is None
+
+
+def test_the_face_layer_ignores_debris_above_it():
+    """The damage figures show the top lattice layer, even when many loose particles have
+    flown above it (more than a percentile would tolerate)."""
+    from peri_shpb.study_report import face_layer
+
+    dx = 3e-4
+    layers = np.repeat(np.arange(17) * dx, 400)                  # 17 layers of 400 particles
+    debris = 5e-3 + np.linspace(0.6, 3.4, 600) * dx               # 9% of the disc, above it
+    z = np.concatenate([layers + 1e-6 * np.sin(np.arange(layers.size)), debris])
+    top = face_layer(z, dx)
+    assert top.sum() == 400
+    assert np.allclose(z[top], 16 * dx, atol=1e-5)
