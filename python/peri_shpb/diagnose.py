@@ -41,8 +41,9 @@ from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
 from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, fit_extension, minimise,
                         misfit, relative_scatter_about_line, select_cause)
-from .simulate import (BASELINE_GC, BASELINE_MATERIAL, EFFECTS, discretisation_tag,
-                       discretisation_variables, simulate, simulate_measured, spacing)
+from .simulate import (BASELINE_GC, BASELINE_MATERIAL, DEFAULT_CONTACT, DEFAULT_HORIZON_M,
+                       EFFECTS, discretisation_tag, discretisation_variables, simulate,
+                       simulate_measured, spacing)
 
 # every record, measured or simulated, is reduced with the same low-pass filter
 SMOOTHING_S = 1e-6
@@ -89,7 +90,7 @@ CANDIDATES = {c.name: c for c in (
     Candidate("rate_gc_linear", True, (0.3, 300.0), 0.3, "a = 0", -1),
     Candidate("rate_gc_power", False, (0.05, 4.0), 0.2, "not nested (n = 0 doubles G_c)"),
     Candidate("specimen_modulus", True, (100.0, 2000.0), 0.1, "E = 500 GPa"),
-    Candidate("contact_compliance", True, (0.5, 500.0), 0.4, "k infinite (stiff contact)", 1),
+    Candidate("contact_compliance", True, (0.5, 500.0), 0.4, "k infinite (the Hertz contact alone)", 1),
     Candidate("bar_dispersion", True, (2.0, 100.0), 0.4, "d = 0 (1D bars)", -1),
 )}
 assert set(CANDIDATES) == set(EFFECTS)
@@ -263,18 +264,32 @@ def run_window(span_s: float, effects: dict) -> dict:
     return {"tmax": tmax, "tmin": tmax, "tpost": 0.0}
 
 
+def interpolate(points: list, u: float) -> float:
+    """y at u from the two points (u_i, y_i) nearest to u, linear, extrapolated no further
+    than one spread of the two past the nearer; the nearest's y when there is one point or
+    the two coincide."""
+    points = sorted(points, key=lambda point: abs(point[0] - u))
+    if len(points) == 1 or abs(points[1][0] - points[0][0]) < 1e-9:
+        return points[0][1]
+    (u0, y0), (u1, y1) = points[:2]
+    t = min(max((u - u0) / (u1 - u0), -1.0), 2.0)
+    return y0 + t * (y1 - y0)
+
+
 class Simulator:
     """Runs (and caches in DIR/runs) the simulation of a test for a set of effects."""
 
     def __init__(self, out: Path, resolution: str, nranks: int, jobs: int, quiet: bool,
-                 horizon: float | None = None, contact: str = "penalty"):
+                 horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT):
         self.root = out / "runs" / discretisation_tag(resolution, horizon, contact)
         self.resolution, self.nranks, self.quiet = resolution, nranks, quiet
         self.discretisation = dict(horizon=horizon, contact=contact)
         self.pool = ThreadPoolExecutor(max_workers=jobs)
         self.lock = threading.Lock()
         self.made = self.reused = 0
-        self.start_amplitude = {}
+        self.lammps_runs = 0
+        self.tuned = {}        # test name -> [(effects, pulse amplitude, strain rate reached)]
+        self.rates = {}        # test name -> its target strain rate
         self.started = time.time()
 
     def directory(self, test: MeasuredTest, effects: dict) -> Path:
@@ -282,12 +297,82 @@ class Simulator:
                                                        for n, v in sorted(effects.items()))
         return self.root / test.name / tag
 
+    def remember_pulse(self, test: MeasuredTest, effects: dict, where: Path):
+        """Note the pulse a summary row's evaluation was tuned to (from its summary.json)."""
+        try:
+            info = json.loads((where / "summary.json").read_text())
+            amp, got = float(info["pulse_amplitude_Pa"]), float(info["strain_rate_per_s"])
+        except (OSError, KeyError, TypeError, ValueError):
+            return
+        if math.isfinite(amp) and math.isfinite(got) and amp > 0 and got > 0:
+            with self.lock:
+                self.tuned.setdefault(test.name, []).append((dict(effects), amp, got))
+                self.rates[test.name] = test.rate
+
+    def start_amplitude(self, test: MeasuredTest, effects: dict) -> float | None:
+        """The pulse an evaluation starts from. Every pulse already tuned is first scaled to
+        its test's rate (the strain rate is nearly proportional to the pulse). Then, in
+        ln(pulse) against ln(value) of the same single effect: interpolated between this
+        test's two nearest evaluations; else this test's baseline pulse shifted as the other
+        tests' pulses shifted from their baselines at this value (the rows of one evaluation
+        run in parallel, so the first rows to finish guide the rest); else the baseline's;
+        for a baseline not yet tuned, a power law in the rate through the other rows'.
+        A good start saves pulse-tuning runs, most of the diagnosis's cost (3.6 LAMMPS runs
+        per evaluation when every evaluation started from the baseline's pulse)."""
+        with self.lock:
+            tuned = {name: list(runs) for name, runs in self.tuned.items()}
+
+        def log_pulses(name):
+            """(baseline ln pulse or None, [(ln value, ln pulse)] of this effect)."""
+            base, same = None, []
+            rate = self.rates.get(name, test.rate)
+            for e, amp, got in tuned.get(name, ()):
+                y = math.log(amp * rate / got)
+                if not e:
+                    base = y
+                elif len(effects) == 1 and set(e) == set(effects):
+                    (value,) = e.values()
+                    if value > 0:
+                        same.append((math.log(value), y))
+            return base, same
+
+        own_base, own = log_pulses(test.name)
+        single = len(effects) == 1 and next(iter(effects.values())) > 0
+        if single:
+            u = math.log(next(iter(effects.values())))
+            if own:
+                return math.exp(interpolate(own, u))
+            if own_base is not None:
+                shifts = []
+                for name in tuned:
+                    base, same = log_pulses(name)
+                    if name != test.name and base is not None and same:
+                        shifts.append(interpolate(same, u) - base)
+                if shifts:
+                    return math.exp(own_base + float(np.median(shifts)))
+        if own_base is not None:
+            return math.exp(own_base)
+        # no baseline for this row yet: ln(pulse) against ln(rate) through the rows that
+        # have one (a power law: the baseline's weak disc needs more pulse per unit rate at
+        # higher rates), or in proportion to the rate from a single row
+        done = [(math.log(self.rates[name]), base) for name, (base, _) in
+                ((name, log_pulses(name)) for name in tuned) if base is not None]
+        if effects or not done:
+            return None
+        u, y = np.array(done).T
+        if len(done) >= 2 and np.ptp(u) > 0.05:
+            slope, offset = np.polyfit(u, y, 1)
+            return math.exp(offset + slope * math.log(test.rate))
+        return math.exp(float(np.median(y - u)) + math.log(test.rate))
+
     def one(self, test: MeasuredTest, effects: dict) -> np.ndarray:
         where = self.directory(test, effects)
         done = where / "features.json"
         if done.exists():
             with self.lock:
                 self.reused += 1
+            if test.kind != "waveforms":
+                self.remember_pulse(test, effects, where)
             if test.kind == "waveforms":   # features from the run itself, as defined now
                 return feature_vector(reduce_smoothed(load_test(where)), test.span_s)
             return np.array(json.loads(done.read_text())["features"], dtype=float)
@@ -300,7 +385,7 @@ class Simulator:
                               **self.discretisation)
             values = feature_vector(reduce_smoothed(load_test(where)), test.span_s)
         else:
-            amplitude = self.start_amplitude.get(test.name)
+            amplitude = self.start_amplitude(test, effects)
             try:
                 result = simulate(test.rate, where, resolution=self.resolution,
                                   nranks=self.nranks, material=BASELINE_MATERIAL,
@@ -312,8 +397,9 @@ class Simulator:
                 info = json.loads((where / "summary.json").read_text())
                 amp, peak = info["pulse_amplitude_Pa"], jsonio.nan_for_none(
                     info["peak_stress_MPa"])
-            if not effects:
-                self.start_amplitude[test.name] = amp
+            self.remember_pulse(test, effects, where)
+            with self.lock:
+                self.lammps_runs += len(json.loads((where / "summary.json").read_text())["runs"])
             values = np.array([peak])
         done.write_text(jsonio.dumps({"effects": effects, "features": [
             None if not math.isfinite(v) else v for v in values]}) + "\n")
@@ -476,8 +562,8 @@ def inertia_share(tests: list, baseline: np.ndarray) -> float | None:
 
 def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              jobs: int | None = None, effects: list | None = None, max_evaluations: int = 5,
-             quiet: bool = False, seed: int = 0, horizon: float | None = None,
-             contact: str = "penalty") -> dict:
+             quiet: bool = False, seed: int = 0, horizon: float | None = DEFAULT_HORIZON_M,
+             contact: str = DEFAULT_CONTACT) -> dict:
     discretisation_variables(spacing(resolution), horizon, contact)
     names = list(effects or CANDIDATES)
     unknown = [n for n in names if n not in CANDIDATES]
@@ -500,8 +586,8 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
 
     def say(text):
         if not quiet:
-            runs = (f", {simulator.made} runs, {simulator.reused} reused" if simulator
-                    else "")
+            runs = (f", {simulator.made} runs ({simulator.lammps_runs} LAMMPS runs), "
+                    f"{simulator.reused} reused" if simulator else "")
             print(f"[{time.time() - t0:6.0f} s{runs}] {text}", flush=True)
 
     # each test is read, measured and let go in turn: one record in memory at a time
@@ -546,7 +632,8 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     result = build_report(tests, baseline, chi2_base, fits, evaluations, cause,
                           reason, resolution, noise_note, error_before)
     result["wall_s"] = time.time() - t0
-    result["runs"] = {"made": simulator.made, "reused": simulator.reused}
+    result["runs"] = {"made": simulator.made, "reused": simulator.reused,
+                      "lammps_runs": simulator.lammps_runs}
     (out / "report.json").write_text(jsonio.dumps(result, indent=2) + "\n")
     from .diagnose_report import write_report
     write_report(out, result, tests, baseline, evaluations, fits)
@@ -609,7 +696,7 @@ def build_report(tests, baseline, chi2_base, fits, evaluations, cause,
         "inertia_share_of_rate_effect": inertia_share(tests, baseline),
         "resolution": resolution,
         "baseline_model": {"material": BASELINE_MATERIAL, "gc_J_m2": BASELINE_GC,
-                           "specimen_modulus_GPa": 500.0, "contact": "stiff",
+                           "specimen_modulus_GPa": 500.0, "contact": "hertz, no interface compliance",
                            "bar_dispersion": False},
         "tests": [{"test": t.name, "kind": t.kind, "strain_rate_per_s": t.rate,
                    "measured": dict(zip(list(FEATURES) + list(WAVE_KEYS), map(_num, t.values))),
