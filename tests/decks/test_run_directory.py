@@ -92,3 +92,28 @@ def test_a_run_directory_missing_a_file_names_it(run_dir, tmp_path):
     assert proc.stderr.strip() == (f"peri-shpb: error: {broken / 'log.lammps'}: missing file (a "
                                    "LAMMPS run directory needs incident_bar.csv, "
                                    "transmitted_bar.csv, specimen_gauge.txt, log.lammps)")
+
+
+def test_the_default_model_does_not_move_with_the_lattice(tmp_path):
+    """The page's second command: the same half-spacing shift on the default model (Hertz
+    contact on the true surface, fixed horizon) gives the numbers the page states, within
+    0.5% of the unshifted peak it quotes."""
+    text = " ".join((ROOT / "doc" / "study.rst").read_text().split())
+    match = re.search(r"``\.\./\.\./bin/lmp -in in\.brazil_53\.61 -var lattice_oy 0\.5 -var "
+                      r"tpost 0`` gives \*\*([0-9.]+) MPa and ([0-9.]+) 1/s\*\* against "
+                      r"([0-9.]+) MPa and ([0-9.]+) 1/s unshifted", text)
+    assert match, "doc/study.rst no longer gives the default model's lattice-shift command"
+    shifted, shifted_rate, unshifted, unshifted_rate = (float(v) for v in match.groups())
+    work = tmp_path / "brazil"
+    shutil.copytree(ROOT / "examples" / "brazil", work,
+                    ignore=shutil.ignore_patterns("*.dump", "*.csv", "log.*", "*.txt", "data"))
+    proc = subprocess.run(["bash", "-c", f"{ROOT}/bin/lmp -in in.brazil_53.61 -var lattice_oy "
+                           f"0.5 -var tpost 0 -var ndump 1000000000 > /dev/null && "
+                           f"{ROOT}/bin/peri-shpb reduce ."], cwd=work, env=ENV,
+                          capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    printed = json.loads(proc.stdout[proc.stdout.index("{"):])
+    assert printed["peak_stress_MPa"] == pytest.approx(shifted, rel=0.005)
+    assert printed["strain_rate_per_s"] == pytest.approx(shifted_rate, rel=0.02)
+    assert abs(printed["peak_stress_MPa"] / unshifted - 1) < 0.01
+    assert abs(printed["strain_rate_per_s"] / unshifted_rate - 1) < 0.03
