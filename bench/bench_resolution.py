@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """Time per step of the study's SHPB deck (examples/shpb/in.shpb with brazil.include) at a
-resolution of bin/peri-shpb simulate (quick, default, fine, paper), on 1 and 2 ranks; with
---baseline BUILD, another build of the plugin runs the same decks alternately, so that the
-ratio is measured side by side.
+resolution of bin/peri-shpb simulate (a name, quick default fine paper, or a spacing in m),
+on 1 and 2 ranks; with --baseline BUILD, another build of the plugin runs the same decks
+alternately, so that the ratio is measured side by side.
 
-Usage: bench/bench_resolution.py [--resolution default paper] [--steps N] [--baseline BUILD]
+Usage: bench/bench_resolution.py [--resolution 4e-4 paper] [--horizon H|3dx]
+                                 [--contact penalty|hertz] [--steps N] [--baseline BUILD]
+The defaults are the configuration of doc/performance.rst's figures: dx = 0.4 mm and 0.15 mm,
+horizon 3 dx, penalty contact (the study's model before the objective specimen).
 """
 
 import argparse
@@ -19,7 +22,7 @@ sys.path.insert(0, str(ROOT / "tests" / "decks"))
 sys.path.insert(0, str(ROOT / "python"))
 import lmprun  # noqa: E402
 from lmprun import run_ok  # noqa: E402
-from peri_shpb.simulate import RESOLUTIONS  # noqa: E402
+from peri_shpb.simulate import discretisation_variables, parse_horizon, spacing  # noqa: E402
 
 C0 = (500e9 / 4750.0) ** 0.5
 CFL = 0.2    # in.shpb's time step, in dx / c0
@@ -36,7 +39,9 @@ def timing(log):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--resolution", nargs="+", default=["default", "paper"])
+    ap.add_argument("--resolution", nargs="+", default=["4e-4", "paper"])
+    ap.add_argument("--horizon", type=parse_horizon, default=None, help="m, or 3dx (default)")
+    ap.add_argument("--contact", default="penalty")
     ap.add_argument("--steps", type=int, default=1000, help="steps from the start of the test")
     ap.add_argument("--ranks", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--repeat", type=int, default=1)
@@ -54,7 +59,8 @@ def main():
     print(f"load average at the start: {' '.join(f'{v:.2f}' for v in os.getloadavg())} (2 cores)")
     best = {}
     for res in args.resolution:
-        dx = RESOLUTIONS[res]
+        dx = spacing(res)
+        model = discretisation_variables(dx, args.horizon, args.contact)
         tmax = args.steps * CFL * dx / C0
         for k in range(args.repeat):
             for np_ in args.ranks:
@@ -65,7 +71,9 @@ def main():
                                extra_args=("-var", "dx", repr(dx), "-var", "tmax", repr(tmax),
                                            "-var", "tmin", repr(tmax), "-var", "tpost", "0",
                                            "-var", "include", str(work / "brazil.include"),
-                                           "-var", "ndump", "100000000"))
+                                           "-var", "ndump", "100000000",
+                                           "-var", "horizon", repr(model["horizon"]),
+                                           "-var", "contact_law", model["contact_law"]))
                     loop, steps, pair, cpu = timing(r.log)
                     atoms = int(re.search(r"Created (\d+) atoms", r.log).group(1))
                     bonds = int(re.search(r"fix peri/dg: (\d+) bonds", r.log).group(1))
