@@ -547,8 +547,10 @@ def reduce_test(test: ShpbTest, options: Optional[ReductionOptions] = None) -> R
     peak_time, peak_stress = refine_peak(grid[in_passage], stress[in_passage])
     p1_peak = float(np.interp(peak_time, grid, p1))
     p2_peak = float(np.interp(peak_time, grid, p2))
+    # no ratio where P2 is (near) zero, including a record whose P2 is zero throughout
     ratio_at_peak = (p1_peak / p2_peak
-                     if abs(p2_peak) >= options.equilibrium_guard_fraction * np.max(np.abs(p2))
+                     if abs(p2_peak) > 0.0
+                     and abs(p2_peak) >= options.equilibrium_guard_fraction * np.max(np.abs(p2))
                      else math.nan)
     rate, rate_error, window = fit_strain_rate_with_error(grid, specimen, peak_time, options,
                                                           stress, start_s=first_passage[0])

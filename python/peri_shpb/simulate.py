@@ -244,8 +244,8 @@ def assemble_test(workdir: Path, rate: float | None, stride: int = 5) -> ShpbTes
 def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: int,
              duration: float, tmax: float, material: str, quiet: bool,
              effects: dict | None = None, horizon: float | None = DEFAULT_HORIZON_M,
-             contact: str = DEFAULT_CONTACT) -> RunResult:
-    variables = dict(rate=rate, amp=amplitude, dur=duration, tmax=tmax,
+             contact: str = DEFAULT_CONTACT, fail_drop: float = 0.2) -> RunResult:
+    variables = dict(rate=rate, amp=amplitude, dur=duration, tmax=tmax, fail_drop=fail_drop,
                      material=material, include=include_path(),
                      **discretisation_variables(dx, horizon, contact),
                      **effect_variables(effects or {}, dx))
@@ -259,34 +259,51 @@ def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: in
     return RunResult(amplitude, workdir, summary_dict(reduction), particles, bonds, wall)
 
 
+# the pulse changes by at most this factor per tuning run; a strain rate further than
+# OUTLIER from the target (a cracked specimen gauge reads 1 000 1/s and more) says nothing of
+# the slope of the rate against the pulse
+STEP_LIMIT = 2.0
+OUTLIER = 10.0
+
+
 def next_amplitude(history: list[RunResult], target: float) -> float:
-    """Secant step on log(rate) = p log(amplitude) + q (a power law; p = 1 to start)."""
+    """Secant step on log(rate) = p log(amplitude) + q (a power law; p = 1 to start), limited
+    to a factor STEP_LIMIT per run: the simulated rate is not a smooth function of the pulse
+    (a gauge crossed by a crack reads absurd rates), and an unlimited step from such a run
+    sends the next pulse to a few MPa."""
     last = history[-1]
     rate = last.summary["strain_rate_per_s"]
-    if len(history) == 1 or rate <= 0:
-        slope = 1.0
-    else:
+    if not (rate > 0 and math.isfinite(rate)):
+        return last.amplitude_Pa * STEP_LIMIT
+
+    def plausible(r):
+        return r > 0 and math.isfinite(r) and 1 / OUTLIER <= r / target <= OUTLIER
+
+    slope = 1.0
+    if len(history) > 1 and plausible(rate) and plausible(
+            history[-2].summary["strain_rate_per_s"]):
         prev = history[-2]
         d_amp = math.log(last.amplitude_Pa / prev.amplitude_Pa)
-        d_rate = math.log(rate / max(prev.summary["strain_rate_per_s"], 1e-30))
+        d_rate = math.log(rate / prev.summary["strain_rate_per_s"])
         slope = d_rate / d_amp if d_amp != 0 and d_rate != 0 else 1.0
         slope = min(max(slope, 0.3), 3.0)
-    if rate <= 0:
-        return last.amplitude_Pa * 2.0
-    return last.amplitude_Pa * math.exp(math.log(target / rate) / slope)
+    factor = math.exp(math.log(target / rate) / slope)
+    return last.amplitude_Pa * min(max(factor, 1 / STEP_LIMIT), STEP_LIMIT)
 
 
 def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 1,
              amplitude: float | None = None, duration: float = 100e-6,
              tmax: float | None = None, material: str = "ZrB2-SiC", tolerance: float = 0.02,
              max_runs: int = 6, quiet: bool = False, effects: dict | None = None,
-             horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT) -> RunResult:
+             horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT,
+             fail_drop: float = 0.2) -> RunResult:
     """Run the test at `rate`, adjusting the pulse amplitude until the specimen gauge's strain
     rate is within `tolerance` of it; `out` ends up holding the final run in the measured-data
     format plus summary.json, the deck, the log and damage dumps. `effects` ({name: value},
     see EFFECTS) plant model extensions; the law of an rate_gc_* effect replaces the
     material's. `horizon` (m; None: 3 spacings) and `contact` (CONTACTS) complete the
-    discretisation."""
+    discretisation. A run ends once the splitting stress has fallen below `fail_drop` of its
+    peak (brazil.include's fail_drop)."""
     dx = spacing(resolution)
     discretisation_variables(dx, horizon, contact)
     if rate <= 0:
@@ -300,7 +317,7 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
     history: list[RunResult] = []
     for k in range(max_runs):
         result = run_once(amp, dx, rate, runs_dir / f"run{k + 1}", nranks, duration, tmax,
-                          material, quiet, effects, horizon, contact)
+                          material, quiet, effects, horizon, contact, fail_drop)
         history.append(result)
         got = result.summary["strain_rate_per_s"]
         if not quiet:

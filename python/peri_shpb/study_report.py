@@ -166,14 +166,16 @@ def fig_strain(path, test, red):
 
 
 def face_layer(z, dx):
-    """The particles of the top lattice layer: the highest layer holding at least 3/4 of
-    the median layer's particles. Loose particles may have flown above it (so not z.max()),
-    and after a violent split they can be more than a few percent of the disc (so not a
-    percentile either)."""
+    """The particles of the top lattice layer: the last of the run of full layers (at least
+    half the fullest layer's particles) that starts at the fullest. Loose particles may have
+    flown above the face (so not z.max()), in numbers and spread that no percentile or
+    median over layers tolerates once the disc has fragmented."""
     layer = np.round(np.asarray(z, dtype=float) / dx).astype(int)    # the decks' lattice: z = k dx
     counts = np.bincount(layer - layer.min())
-    full = np.nonzero(counts >= 0.75 * np.median(counts[counts > 0]))[0][-1] + layer.min()
-    return layer == full
+    k = int(np.argmax(counts))
+    while k + 1 < counts.size and counts[k + 1] >= 0.5 * counts.max():
+        k += 1
+    return layer == k + layer.min()
 
 
 def face_view(ax, cols, dx, title):

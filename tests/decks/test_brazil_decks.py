@@ -1,6 +1,7 @@
 """examples/brazil: every per-rate deck runs by itself with bin/lmp, and the 53.61 1/s deck
 at its own settings (the default resolution, the study's pulse and G_c) gives the measured
-peak of Table 2 within 1% and its strain rate within 3%, reduced as a lab test (issue 5)."""
+peak of Table 2 within 1% and its strain rate within 3%, reduced as a lab test (issue 5);
+the original model's lattice-offset sensitivity (issue 12)."""
 
 import shutil
 import subprocess
@@ -51,14 +52,21 @@ def test_the_53_61_deck_reproduces_the_measured_peak(tmp_path):
     assert reduction.strain_rate_per_s == pytest.approx(53.61, rel=0.03)
 
 
-def test_single_particle_poles_weaken_the_disc(tmp_path):
-    """The cause of the grid dependence of the calibrated G_c (doc/study.rst): at 0.4 mm the
-    poles are flats of 7 particles a layer; shifted half a spacing along y, each pole is one
-    particle, and the same G_c and pulse split the disc at about half the stress."""
+# the original model, before the objective specimen: penalty contact on particle centres,
+# horizon 3 dx, its calibration of the 53.61 1/s test at 0.4 mm (doc/study.rst)
+ORIGINAL_MODEL = (("contact_law", "penalty"), ("horizon", 0), ("dx", 4e-4),
+                  ("gc", 2565.63), ("amp", 310.938e6))
+
+
+def test_single_particle_poles_weaken_the_original_disc(tmp_path):
+    """The cause of the grid dependence of the original model's calibrated G_c
+    (doc/study.rst): at 0.4 mm the poles are flats of 7 particles a layer; shifted half a
+    spacing along y, each pole is one particle, and the same G_c and pulse split the disc at
+    about half the stress (the default model does not move: test_run_directory.py)."""
     peaks = {}
     for shift in (0, 0.5):
         workdir = tmp_path / f"shift{shift}"
-        log = run_deck("53.61", workdir, ("tpost", 0), ("lattice_oy", shift))
+        log = run_deck("53.61", workdir, ("tpost", 0), ("lattice_oy", shift), *ORIGINAL_MODEL)
         write_test(workdir, assemble_test(workdir, 53.61))
         peaks[shift] = reduce_test(load_test(workdir)).peak_stress_MPa
         assert ("6409 atoms" if shift else "6357 atoms") in log

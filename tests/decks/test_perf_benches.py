@@ -62,7 +62,9 @@ def test_resolution_quick_form():
                 "--ranks", "1")
     row = re.search(r"quick \((\d+) particles, (\d+) bonds\)\s+this -np 1:\s+([0-9.]+) ms per "
                     r"step", out)
-    assert row and int(row.group(1)) == 3487 and float(row.group(3)) > 0.0
+    # quick is dx = 0.4 mm; the benchmark's own model: horizon 3 dx (320 457 bonds)
+    assert row and int(row.group(1)) == 6357 and int(row.group(2)) == 320457
+    assert float(row.group(3)) > 0.0
 
 
 def test_scatter_quick_form():

@@ -74,13 +74,15 @@ def test_damage_onset_reports_the_first_damaged_frame_and_where():
 
 def test_the_face_layer_ignores_debris_above_it():
     """The damage figures show the top lattice layer, even when many loose particles have
-    flown above it (more than a percentile would tolerate)."""
+    flown above it: a dense cloud just above the face and a thin one spread over many layers
+    (which pulls a median over layers down to the debris)."""
     from peri_shpb.study_report import face_layer
 
     dx = 3e-4
     layers = np.repeat(np.arange(17) * dx, 400)                  # 17 layers of 400 particles
-    debris = 5e-3 + np.linspace(0.6, 3.4, 600) * dx               # 9% of the disc, above it
-    z = np.concatenate([layers + 1e-6 * np.sin(np.arange(layers.size)), debris])
+    near = 4.8e-3 + np.linspace(0.6, 3.4, 300) * dx               # 100 a layer just above
+    spread = 6e-3 + np.linspace(0.0, 40.0, 800) * dx              # 20 a layer over 40 layers
+    z = np.concatenate([layers + 1e-6 * np.sin(np.arange(layers.size)), near, spread])
     top = face_layer(z, dx)
     assert top.sum() == 400
     assert np.allclose(z[top], 16 * dx, atol=1e-5)

@@ -236,3 +236,14 @@ def test_smoothing_removes_the_noise_bias_of_the_peak(make_test_dir):
     assert clean_smooth.peak_stress_MPa == pytest.approx(expected, rel=1e-3)
     with pytest.raises(ValueError, match="smoothing_s"):
         ReductionOptions(smoothing_s=-1.0)
+
+
+def test_a_record_without_a_transmitted_wave_has_no_equilibrium_ratio():
+    """A run whose transmitted bar never moves (a pulse too weak to reach it in the record):
+    P2 is zero throughout, and the ratio at the peak is NaN, not a division by zero."""
+    test, _ = make_synthetic_test(SyntheticSpec())
+    silent = dataclasses.replace(test, transmitted_bar_strain=np.zeros_like(
+        test.transmitted_bar_strain))
+    r = reduce_test(silent)
+    assert math.isnan(r.equilibrium_ratio_at_peak)
+    assert r.peak_stress_MPa > 0
