@@ -393,7 +393,10 @@ class Simulator:
                                   max_runs=5, quiet=True, **self.discretisation)
                 amp, peak = result.amplitude_Pa, result.summary["peak_stress_MPa"]
             except PeriShpbError:
-                # the closest run stands, with its rate noted in summary.json
+                # the closest run stands, with its rate noted in summary.json; without one no
+                # run finished (a LAMMPS error): that error is the answer
+                if not (where / "summary.json").exists():
+                    raise
                 info = json.loads((where / "summary.json").read_text())
                 amp, peak = info["pulse_amplitude_Pa"], jsonio.nan_for_none(
                     info["peak_stress_MPa"])

@@ -37,7 +37,9 @@ def run_deck(rate, workdir, *variables):
 
 @pytest.mark.parametrize("rate", RATES)
 def test_each_deck_runs_by_itself(rate, tmp_path):
-    log = run_deck(rate, tmp_path, ("dx", 1e-3), ("tmax", 4e-6), ("tpost", 0))
+    # a coarse lattice with its own horizon of 3 spacings (the default 1.2 mm would be 1.2
+    # spacings, below the bonds' stable time step at the deck's 0.5 dx/c0)
+    log = run_deck(rate, tmp_path, ("dx", 1e-3), ("horizon", 0), ("tmax", 4e-6), ("tpost", 0))
     assert f"rate constant {rate}" in log
     for name in ("incident_bar.csv", "transmitted_bar.csv", "specimen_gauge.txt",
                  "damage.final.dump"):
