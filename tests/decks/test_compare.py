@@ -21,7 +21,10 @@ from peri_shpb.simulate import RESOLUTIONS, parse_effects, run_once  # noqa: E40
 
 
 def lab_test(workdir, destination, *effects, seed=0):
-    run_once(300e6, RESOLUTIONS["quick"], 30.0, workdir, 1, 100e-6, 30e-6, "ZrB2-SiC-static",
+    # 120 MPa: the weak disc (G_c = 43.80) loads slowly enough for its loading branch to hold
+    # the samples its apparent modulus needs (at 300 MPa with the Hertz contact it read 64%
+    # off from a noisy copy of itself)
+    run_once(120e6, RESOLUTIONS["quick"], 30.0, workdir, 1, 100e-6, 30e-6, "ZrB2-SiC-static",
              True, parse_effects(effects))
     test = load_test(workdir)
     # 0.2% of each signal: P1 = AE (eps_i + eps_r) nearly cancels for this weak disc, so 1% of
@@ -68,9 +71,9 @@ def test_the_baseline_test_comes_back_and_the_planted_one_does_not(report):
     rows = {r["test"]: r for r in rep["tests"]}
     same, planted = rows["a_baseline"], rows["b_compliant"]
     assert abs(same["differences"]["loading_rate_MPa_per_us"]) < 0.05
-    # a weak disc has few loading samples: its apparent modulus is good to about 7%
+    # a weak disc has few loading samples: its apparent modulus is good to a few percent
     assert abs(same["differences"]["stress_strain_slope_GPa"]) < 0.1
-    # the baseline's stiff contact loads the disc faster than the compliant one did
+    # the baseline's Hertz contact alone loads the disc faster than with the interface
     assert planted["differences"]["loading_rate_MPa_per_us"] > 0.3
     # the disc itself is the same: its apparent modulus is not what is wrong
     assert abs(planted["differences"]["stress_strain_slope_GPa"]) < 0.1
