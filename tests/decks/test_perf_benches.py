@@ -3,6 +3,7 @@ gives it, on a small case, and its printed figures are checked for what they mus
 whatever the machine (agreement of the loops, counts, determinism); the timings themselves
 are not tested."""
 
+import json
 import os
 import re
 import subprocess
@@ -74,3 +75,27 @@ def test_scatter_quick_form():
     assert len(peaks) == 2 and all(1e-5 < p < 1e-2 for p in peaks)
     # the transmitted peak does not depend on the rank count beyond round-off
     assert peaks[1] == pytest.approx(peaks[0], rel=1e-6)
+
+
+def test_fail_drop_quick_form(tmp_path):
+    """bench_fail_drop.py on a one-evaluation diagnosis directory (a summary row's baseline at
+    dx = 0.5 mm, as diagnose lays it out): the pair of runs, their differences and the wall
+    times are printed; the 0.2 run repeats the stored one exactly (the runs are
+    deterministic), so the comparison is of the stopping rule alone."""
+    sys.path.insert(0, str(ROOT / "python"))
+    from peri_shpb.errors import PeriShpbError
+    from peri_shpb.simulate import simulate
+
+    where = tmp_path / "diag" / "runs" / "5e-4" / "summary_1" / "baseline"
+    try:
+        simulate(30.0, where, resolution="5e-4", material="ZrB2-SiC-static", amplitude=300e6,
+                 max_runs=1, quiet=True)
+    except PeriShpbError:
+        pass                       # not within the rate tolerance: the run stands all the same
+    stored = json.loads((where / "summary.json").read_text())["peak_stress_MPa"]
+    out = bench("bench_fail_drop.py", str(tmp_path / "diag"), "--most", "1", "--out",
+                str(tmp_path / "runs"))
+    row = re.search(r"summary_1/baseline\s+([0-9.]+)\s+([0-9.]+)\s+([-+0-9.]+)%", out)
+    assert row, out
+    assert float(row.group(1)) == pytest.approx(stored, abs=0.006)   # printed to 0.01 MPa
+    assert "largest difference: peak" in out and "x faster" in out
