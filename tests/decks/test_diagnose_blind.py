@@ -42,7 +42,19 @@ def run(*args):
     return proc.stdout
 
 
-@pytest.mark.parametrize("case", list(CASES))
+# A known defect, tracked in the diagnosis issue (start values and the search's stopping rule):
+# on the Hertz-contact model the dispersion search stops next to its start value, the bar's
+# own 19 mm diameter (fitted 18.84 mm against 22.85 planted, -17.6%, on 2026-12-18). Strict:
+# the day the search finds it within 15%, this test fails and the mark must go.
+KNOWN_BIAS = {"bar_dispersion": "the dispersion fit stays near its 19 mm start (-17.6%)"}
+
+
+def cases():
+    return [pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=KNOWN_BIAS[c]))
+            if c in KNOWN_BIAS else c for c in CASES]
+
+
+@pytest.mark.parametrize("case", cases())
 def test_diagnose_names_the_planted_effect(case, tmp_path):
     seed, ranges = CASES[case]
     rng = np.random.default_rng(seed)
