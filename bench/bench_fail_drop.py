@@ -19,7 +19,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
-from peri_shpb.simulate import run_once, spacing  # noqa: E402
+from peri_shpb.simulate import default_tmax, run_once, spacing  # noqa: E402
 
 
 def evaluations(diagnosis: Path):
@@ -56,7 +56,7 @@ def main(argv=None):
             started = time.time()
             result = run_once(final["amplitude_Pa"], spacing(info["resolution"]), rate,
                               out / f"run{k}_{drop:g}", 1, info["pulse_duration_s"],
-                              min(info["pulse_duration_s"], 10e-6 + 1.5e-3 / rate),
+                              default_tmax(info["pulse_duration_s"], rate),
                               "ZrB2-SiC-static", True,
                               {n: e["value"] for n, e in info["effects"].items()},
                               info["horizon_m"], info["contact"], fail_drop=drop)

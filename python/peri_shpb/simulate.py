@@ -291,6 +291,12 @@ def next_amplitude(history: list[RunResult], target: float) -> float:
     return last.amplitude_Pa * min(max(factor, 1 / STEP_LIMIT), STEP_LIMIT)
 
 
+def default_tmax(duration: float, rate: float) -> float:
+    """The specimen time a run at `rate` simulates unless told: failure comes at roughly a
+    strain of 5e-4 in the disc, so allow for it and the rise, within the pulse."""
+    return min(duration, 10e-6 + 3 * 5e-4 / rate)
+
+
 def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 1,
              amplitude: float | None = None, duration: float = 100e-6,
              tmax: float | None = None, material: str = "ZrB2-SiC", tolerance: float = 0.02,
@@ -308,8 +314,7 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
     discretisation_variables(dx, horizon, contact)
     if rate <= 0:
         raise PeriShpbError("the target strain rate must be positive")
-    # failure comes at roughly a strain of 5e-4 in the disc: allow for it and the rise
-    tmax = tmax if tmax is not None else min(duration, 10e-6 + 3 * 5e-4 / rate)
+    tmax = tmax if tmax is not None else default_tmax(duration, rate)
     # first guess from the paper's loading (about 5 MPa of pulse per 1/s of strain rate)
     amp = amplitude if amplitude is not None else 5e6 * rate
     out = Path(out)
