@@ -54,10 +54,10 @@ FixPeriDG::FixPeriDG(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), first(1), version(0), maxpartner(1), npartner(nullptr), partner(nullptr),
     r0(nullptr), weight(nullptr), modulus_factor(nullptr), point_factor(nullptr),
     family_volume(nullptr), intact_volume(nullptr), nintact(nullptr), strain_rate(nullptr),
-    gc(nullptr), own_tag(nullptr), broken_force_(nullptr), broken_step_(-1),
-    any_broken_(false), position_sum_{0.0, 0.0}, restored_sum_{0.0, 0.0},
-    positions_restored_(false), output(nullptr), list(nullptr), forward_array(nullptr),
-    forward_ncol(0), forward_gc(false)
+    gc(nullptr), own_tag(nullptr), broken_force_(nullptr),
+    broken_step_(-1), position_sum_{0.0, 0.0}, restored_sum_{0.0, 0.0}, positions_restored_(false),
+    any_broken_(false), output(nullptr), list(nullptr), forward_array(nullptr), forward_ncol(0),
+    forward_gc(false)
 {
   if (!atom->peri_flag)
     error->all(FLERR, "Fix peri/dg requires atom_style peri (it needs per-atom volumes)");
