@@ -72,6 +72,8 @@ class FixPeriDG : public Fix {
   bigint family_version() const { return version; }    // bumped when (re)built or restored
   int find_slot(int i, tagint partner_tag) const;
   int max_partners() const { return maxpartner; }
+  // the share of owned atom i's family still bonded to it (1 - damage)
+  double intact_fraction(int i) const { return 1.0 - damage(i); }
   // Break bond slot of local atom i: its damage loses the partner's volume times the bond's
   // quadrature weight.
   void break_bond(int i, int slot, double partner_volume)

@@ -7,6 +7,8 @@
 
 #include "fix_shpb_bar.h"
 
+#include "fix_peri_dg.h"
+
 #include "shpb_bar_solver.h"
 #include "shpb_dispersion.h"
 #include "shpb_pulse.h"
@@ -46,7 +48,7 @@ FixShpbBar::FixShpbBar(LAMMPS *lmp, int narg, char **arg) :
     specimen_youngs(0.0), specimen_poisson(0.25), ramp(0.0), points_per_spacing(4.0), spread(2.0),
     spread_length(0.0), sector(30.0), force_peak(0.0), width_moment(0.0), width_extent(0.0),
     lead(-1.0), output_each_run(1), geometry_done(0), ff_steps(0), ff_done(0), offset(0.0),
-    force_last(0.0), contact_energy(0.0), ncontact(0.0)
+    force_last(0.0), contact_energy(0.0), ncontact(0.0), family(nullptr), departed(INFINITY)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix shpb/bar (incident|transmitted x|y|z)", error);
   if (strcmp(arg[3], "incident") == 0)
@@ -453,6 +455,9 @@ void FixShpbBar::init()
                  id, other->id, side > 0 ? "lo" : "hi");
   }
   if (nincident > 1) error->all(FLERR, "Fix shpb/bar: only one incident bar may be defined");
+  family = nullptr;
+  for (auto *f : modify->get_fix_list())
+    if ((family = dynamic_cast<FixPeriDG *>(f))) break;
   if (!bar)
     build_bar();
   else if (update->dt != bar->time_step())
@@ -681,6 +686,8 @@ void FixShpbBar::setup(int /*vflag*/)
     }
   MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, world);
   const double spacing = global[0] > 0.0 ? std::cbrt(global[0] / global[1]) : 0.0;
+  // an owner that has moved a spacing across the axis no longer carries its points
+  departed = spacing > 0.0 ? spacing : INFINITY;
 
   if (!law) {
     try {
@@ -922,8 +929,33 @@ void FixShpbBar::build_contact_points(double spacing)
                                          dropped,
                                          spread_length > 0.0 ? spread_length : spread * spacing)
                            : std::string());
-  point_disp.assign(point_ref.size(), 0.0);
   point_gap.assign(point_ref.size(), 0.0);
+  point_weight.assign(point_ref.size(), 1.0);
+}
+
+int FixShpbBar::owned_atom(tagint owner) const
+{
+  if (owner <= 0 || owner > atom->map_tag_max) return -1;
+  const int i = atom->map(owner);
+  if (i < 0 || i >= atom->nlocal || atom->tag[i] != owner) return -1;
+  return i;
+}
+
+double FixShpbBar::carried_share(int i) const
+{
+  // the penalty contact acts on particle centres, each its own point, as it always did
+  if (law->support() != PeriShpb::ContactSupport::TrueSurface) return 1.0;
+  double transverse_sq = 0.0;
+  if (atom->x0) {
+    int t1, t2;
+    transverse_axes(t1, t2);
+    double d[3] = {atom->x[i][0] - atom->x0[i][0], atom->x[i][1] - atom->x0[i][1],
+                   atom->x[i][2] - atom->x0[i][2]};
+    domain->minimum_image(d);
+    transverse_sq = d[t1] * d[t1] + d[t2] * d[t2];
+  }
+  const double intact = family && family->family_built() ? family->intact_fraction(i) : 1.0;
+  return PeriShpb::carried_share(intact, transverse_sq, departed);
 }
 
 /* ----------------------------------------------------------------------
@@ -934,17 +966,29 @@ void FixShpbBar::build_contact_points(double spacing)
 void FixShpbBar::locate_points(double s_free)
 {
   double **x = atom->x;
-  const int nlocal = atom->nlocal;
   const size_t npoints = point_ref.size();
-  std::fill(point_disp.begin(), point_disp.end(), 0.0);
+  // one reduction of the weighted displacements and the weights of the owners: each carries
+  // in proportion to its intact share, so a crushed particle that breaks away from the body
+  // (and is squeezed out of the contact) fades out of its points instead of dragging them
+  // with it, and a lost one is gone
+  point_sums.assign(2 * npoints, 0.0);
+  owner_carry.assign(owner_tag.size(), 0.0);
   for (size_t p = 0; p < npoints; p++)
     for (long e = owner_start[p]; e < owner_start[p + 1]; e++) {
-      const int i = atom->map(owner_tag[e]);
-      if (i >= 0 && i < nlocal) point_disp[p] += owner_weight[e] * (x[i][axis] - owner_ref[e]);
+      const int i = owned_atom(owner_tag[e]);
+      if (i < 0) continue;
+      owner_carry[e] = owner_weight[e] * carried_share(i);
+      point_sums[p] += owner_carry[e] * (x[i][axis] - owner_ref[e]);
+      point_sums[npoints + p] += owner_carry[e];
     }
-  MPI_Allreduce(MPI_IN_PLACE, point_disp.data(), (int) npoints, MPI_DOUBLE, MPI_SUM, world);
-  for (size_t p = 0; p < npoints; p++)
-    point_gap[p] = s_free - side * (point_ref[p] + point_disp[p]);
+  MPI_Allreduce(MPI_IN_PLACE, point_sums.data(), (int) (2 * npoints), MPI_DOUBLE, MPI_SUM, world);
+  for (size_t p = 0; p < npoints; p++) {
+    point_weight[p] = point_sums[npoints + p];
+    // all owners gone: the point has left with them and touches nothing
+    point_gap[p] = point_weight[p] > 0.0
+        ? s_free - side * (point_ref[p] + point_sums[p] / point_weight[p])
+        : -INFINITY;
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -965,7 +1009,7 @@ void FixShpbBar::post_force(int /*vflag*/)
   std::vector<double> measure, gap;
   for (size_t p = 0; p < point_gap.size(); p++)
     if (point_gap[p] > 0.0) {
-      measure.push_back(point_measure[p]);
+      measure.push_back(point_measure[p] * point_weight[p]);
       gap.push_back(point_gap[p]);
     }
   double force = 0.0;
@@ -992,19 +1036,21 @@ void FixShpbBar::post_force(int /*vflag*/)
 void FixShpbBar::apply_contact(double force)
 {
   double **f = atom->f;
-  const int nlocal = atom->nlocal;
   const double shift = force > 0.0 ? 0.5 * update->dt / bar->impedance() * force : 0.0;
   double energy = 0.0, count = 0.0, load = 0.0, mean = 0.0, second = 0.0;
   double tmin = 1e300, tmax = -1e300;
   for (size_t p = 0; p < point_gap.size(); p++) {
     const double g = point_gap[p] - shift;
     if (g <= 0.0) continue;
-    const double share = point_measure[p] * law->traction(g);
-    const double w = point_measure[p] * law->energy(g);
+    // the point's area bears load in the share its owners still carry
+    const double traction = law->traction(g);
+    const double share = point_measure[p] * point_weight[p] * traction;
+    const double w = point_measure[p] * point_weight[p] * law->energy(g);
     for (long e = owner_start[p]; e < owner_start[p + 1]; e++) {
       energy += owner_weight[e] * w / owner_volume[e];
-      const int i = atom->map(owner_tag[e]);
-      if (i >= 0 && i < nlocal) f[i][axis] += side * owner_weight[e] * share / owner_volume[e];
+      if (owner_carry[e] == 0.0) continue;
+      const int i = owned_atom(owner_tag[e]);
+      f[i][axis] += side * owner_carry[e] * point_measure[p] * traction / owner_volume[e];
     }
     count += 1.0;
     const double t = point_transverse[p];
@@ -1350,6 +1396,6 @@ void FixShpbBar::restore_contact_points(const double *r, size_t n)
   owner_volume.resize(nowner);
   for (auto *v : {&owner_weight, &owner_ref, &owner_volume})
     for (auto &value : *v) value = next();
-  point_disp.assign(np, 0.0);
+  point_weight.assign(np, 1.0);
   point_gap.assign(np, 0.0);
 }

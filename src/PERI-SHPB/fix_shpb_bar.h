@@ -90,8 +90,12 @@ class FixShpbBar : public Fix {
   std::vector<long> owner_start;
   std::vector<tagint> owner_tag;
   std::vector<double> owner_weight, owner_ref, owner_volume;
-  std::vector<double> point_disp, point_gap;    // work arrays of a step
-  std::vector<double> peak_penetration;         // rank 0: the points at the largest force
+  std::vector<double> point_sums, point_gap;    // work arrays of a step
+  // what still carries each point: per owner entry its weight times its carried share
+  // (carried_share; 0 when not owned here), per point their sum, the share of the point's
+  // area that still bears load; the point sits at their weighted mean displacement
+  std::vector<double> point_weight, owner_carry;
+  std::vector<double> peak_penetration;    // rank 0: the points at the largest force
   double force_peak;
   double width_moment, width_extent;    // loaded half-widths at the last step
   double lead;                          // fast-forward stops this far ahead of the specimen end
@@ -105,6 +109,8 @@ class FixShpbBar : public Fix {
   double force_last;        // compressive force on the bar end at the last step (N)
   double contact_energy;    // penalty energy, as energy density (LAMMPS PERI convention)
   double ncontact;
+  class FixPeriDG *family;    // the specimen's bond family (fix peri/dg), if any
+  double departed;            // an owner moved further than this across the axis has left
   std::vector<double> restart_state;
   std::vector<double> restart_contact;    // the contact section of a restart record
   std::string restart_law;                // the law it names, and its coefficients
@@ -126,6 +132,11 @@ class FixShpbBar : public Fix {
   void restore_contact_points(const double *record, size_t n);
   std::vector<double> pack_contact() const;
   void locate_points(double s_free);
+  // the local index of the owned atom with ID owner, or -1 (not here, lost or deleted: the
+  // array map keeps stale entries after delete_atoms, so the ID is checked)
+  int owned_atom(tagint owner) const;
+  // the share of its weight that owned atom i carries (PeriShpb::carried_share)
+  double carried_share(int i) const;
   void apply_contact(double force);
   void write_contact(const std::string &file) const;
   PeriShpb::ContactSetting contact_setting(double spacing) const;

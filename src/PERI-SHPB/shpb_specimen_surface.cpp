@@ -97,4 +97,10 @@ double spread_weight(double distance, double support)
   return m * m * m * m * (4.0 * r + 1.0);
 }
 
+double carried_share(double intact_fraction, double transverse_sq, double departed)
+{
+  if (transverse_sq > departed * departed) return 0.0;
+  return std::min(std::max(intact_fraction, 0.0), 1.0);
+}
+
 }    // namespace PeriShpb

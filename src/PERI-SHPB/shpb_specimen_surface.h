@@ -55,6 +55,14 @@ class DiscSurface {
 // particle takes changes smoothly when the lattice moves under the surface.
 double spread_weight(double distance, double support);
 
+// The share of its weight with which a particle still carries the surface points it was
+// given: its intact share (1 - damage), so that a particle crushed at the contact fades out
+// of them as its bonds break, and 0 once it has moved further than `departed` across the
+// loading axis (transverse_sq: the square of that movement), ejected from the contact with
+// whatever bonds it keeps. Without it a particle squeezed out of the contact drags its points
+// with it, a fraction of a millimetre where the loaded surface moves micrometres.
+double carried_share(double intact_fraction, double transverse_sq, double departed);
+
 }    // namespace PeriShpb
 
 #endif

@@ -275,3 +275,21 @@ TEST(DiscSurface, SpreadWeightIsASmoothCompactKernel)
   // C2 at the support: value and slope vanish
   EXPECT_LT(spread_weight(0.999, 1.0), 1e-10);
 }
+
+// An owner of contact points carries its intact share, and nothing once it has moved further
+// than `departed` across the loading axis, whatever bonds it keeps
+TEST(DiscSurface, CarriedShareFadesWithDamageAndEndsOnEjection)
+{
+  const double spacing = 3e-4;
+  EXPECT_DOUBLE_EQ(carried_share(1.0, 0.0, spacing), 1.0);
+  EXPECT_DOUBLE_EQ(carried_share(0.25, 0.0, spacing), 0.25);
+  EXPECT_DOUBLE_EQ(carried_share(0.0, 0.0, spacing), 0.0);
+  // round-off of a damage just outside [0, 1] stays a share
+  EXPECT_DOUBLE_EQ(carried_share(1.0 + 1e-16, 0.0, spacing), 1.0);
+  EXPECT_DOUBLE_EQ(carried_share(-1e-16, 0.0, spacing), 0.0);
+  // elastic movement of the loaded surface (micrometres) keeps it; a spacing ends it
+  EXPECT_DOUBLE_EQ(carried_share(0.8, 1e-6 * 1e-6, spacing), 0.8);
+  EXPECT_DOUBLE_EQ(carried_share(0.8, 0.99 * spacing * spacing, spacing), 0.8);
+  EXPECT_DOUBLE_EQ(carried_share(0.8, 1.01 * spacing * spacing, spacing), 0.0);
+  EXPECT_DOUBLE_EQ(carried_share(1.0, 1e6, INFINITY), 1.0);
+}
