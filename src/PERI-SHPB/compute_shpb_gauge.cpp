@@ -52,7 +52,7 @@ const char *face_side_name(GaugeFace face)
 ------------------------------------------------------------------------- */
 
 ComputeShpbGauge::ComputeShpbGauge(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), center_user(0), width_user(0), read_at_ends(0)
+    Compute(lmp, narg, arg), center_user(0), width_user(0), placed(0), read_at_ends(0)
 {
   if (!atom->peri_flag)
     error->all(FLERR,
@@ -170,11 +170,11 @@ ComputeShpbGauge::~ComputeShpbGauge()
 }
 
 /* ----------------------------------------------------------------------
-   the reference positions do not change, so the defaults derived from them (centre, width,
-   face positions) are settled here, once per run
+   the defaults derived from the reference positions (centre, width, face positions), settled
+   at the first set-up
 ------------------------------------------------------------------------- */
 
-void ComputeShpbGauge::init()
+void ComputeShpbGauge::place()
 {
   double **x0 = atom->x0;
   double *vfrac = atom->vfrac;
@@ -211,6 +211,17 @@ void ComputeShpbGauge::init()
                  group->names[igroup]);
     geom.width = cbrt(mean_volume);
   }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void ComputeShpbGauge::init()
+{
+  // the gauge is placed at the first run's set-up and stays there: particles lost or deleted
+  // later would otherwise move its centroid and face, and the gauge with them
+  if (!placed) place();
+  placed = 1;
+  const int nrm = geom.normal;
 
   GaugeSums sums;
   measure(sums);

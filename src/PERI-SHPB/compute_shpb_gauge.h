@@ -32,8 +32,10 @@ class ComputeShpbGauge : public Compute {
   PeriShpb::GaugeGeometry geom;
   int center_user;     // 1 if 'center' was given, else the group's centroid of x0
   int width_user;      // 1 if 'width' was given, else cbrt(mean particle volume)
+  int placed;          // 1 once the first init has placed the gauge: it stays there
   int read_at_ends;    // 1: displacements read at the gauge ends (reading ends)
 
+  void place();
   void measure(PeriShpb::GaugeSums &);
   void check_slabs(const PeriShpb::GaugeSums &);
 };
