@@ -21,11 +21,13 @@ RATES = ["13.48", "17.91", "24.47", "29.96", "30.45", "35.17", "45.17", "53.61"]
 TABLE_2 = dict(zip(RATES, [230.85, 281.81, 267.48, 357.65, 361.34, 382.16, 410.25, 498.14]))
 
 
-def run_deck(rate, workdir, *variables):
+def run_deck(rate, workdir, *variables, nranks=1):
     workdir.mkdir(parents=True, exist_ok=True)
     for name in (f"in.brazil_{rate}", "brazil.include"):
         shutil.copy(DECKS / name, workdir / name)
     cmd = [str(LMP), "-in", f"in.brazil_{rate}", "-log", "log.lammps", "-screen", "none"]
+    if nranks > 1:
+        cmd = ["mpirun", "-np", str(nranks), "--oversubscribe", *cmd]
     for key, value in variables:
         cmd += ["-var", key, str(value)]
     proc = subprocess.run(cmd, cwd=workdir, env=ENV, capture_output=True, text=True,
