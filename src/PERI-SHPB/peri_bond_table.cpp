@@ -166,26 +166,31 @@ void BondTable::build(const BondTableInput &in)
         const int cell = ((ox + reach) * side + (oz + reach)) * side + (oy + reach);
         const int k = in.slot[b];
         const int cls = intern((in.type[i] - 1) * in.ntypes + (in.type[j] - 1), in.weight[i][k]);
-        int *link = &cell_head_[cell];
-        if (*link < 0) touched.push_back(cell);
-        for (;;) {
-          if (*link < 0) {
-            *link = (int) open.size();
-            open.emplace_back();
-            Open &o = open.back();
-            o.next = -1;
-            o.cls = cls;
-            o.mask = 0;
-            break;
-          }
-          const Open &o = open[*link];
+        // walk the cell's open columns by index: a new column may reallocate `open`, so no
+        // pointer into it may be held across the emplace_back
+        if (cell_head_[cell] < 0) touched.push_back(cell);
+        int at = cell_head_[cell], prev = -1;
+        while (at >= 0) {
+          const Open &o = open[at];
           bool fits = o.cls == cls && !(o.mask & (1u << l));
           for (int k = 0; k < WIDTH && fits; k++)
             if ((o.mask & (1u << k)) && o.jl[k] == pj) fits = false;
           if (fits) break;
-          link = &open[*link].next;
+          prev = at;
+          at = o.next;
         }
-        Open &o = open[*link];
+        if (at < 0) {
+          at = (int) open.size();
+          open.emplace_back();
+          open[at].next = -1;
+          open[at].cls = cls;
+          open[at].mask = 0;
+          if (prev < 0)
+            cell_head_[cell] = at;
+          else
+            open[prev].next = at;
+        }
+        Open &o = open[at];
         o.mask |= 1u << l;
         o.jl[l] = pj;
         o.r0[l] = in.r0[i][k];

@@ -304,6 +304,38 @@ TEST(BondTable, EveryBondOnceLatticeColumnsContiguous)
   for (const auto &col : t.columns()) EXPECT_FALSE(col.kind & BondTable::WIDE);
 }
 
+// Every bond its own weight class (a jittered lattice, weights from the bond's length): each
+// bond of a chunk opens a column of its own, so a cell's chain of open columns grows while the
+// builder walks it. The walk once held a pointer into that chain across the growth of its
+// storage: built with -fsanitize=address, that builder fails here with a heap-use-after-free
+// (and a run that had lost particles crashed in it, bench/bench_boundary.py at dx = 1 mm).
+TEST(BondTable, EveryBondOnceWhenEachBondIsItsOwnClass)
+{
+  Body b = make_body(9, 8, 7, 3.0001, 0.3, 0.0);
+  for (size_t k = 0; k < b.weight.size(); k++) b.weight[k] = 0.5 + b.r0[k] / (3.0001 * b.h);
+  BondTable t;
+  t.build(input_of(b).in);
+  EXPECT_EQ(t.nbonds() * 2, b.partner.size());
+  std::set<double> weights(b.weight.begin(), b.weight.end());
+  EXPECT_EQ(t.classes().size(), weights.size());
+  std::multiset<std::pair<int, int>> seen;
+  for (const auto &ch : t.chunks())
+    for (int c = ch.col_begin; c < ch.col_end; c++)
+      for (int l = 0; l < BondTable::WIDTH; l++) {
+        if (!(t.columns()[c].mask & (1u << l))) continue;
+        const int i = t.slot_atom()[ch.first + l], j = t.slot_atom()[t.partner(c, l)];
+        seen.insert({std::min(i, j), std::max(i, j)});
+        bool found = false;
+        for (int k = b.start[i]; k < b.start[i + 1]; k++)
+          if (b.partner[k] == j)
+            found = std::fabs(b.r0[k] - t.r0(c, l)) <= 1e-12 * b.r0[k] &&
+                b.weight[k] == t.classes()[t.columns()[c].cls].weight;
+        EXPECT_TRUE(found);
+      }
+  EXPECT_EQ(seen.size(), t.nbonds());
+  for (const auto &p : seen) EXPECT_EQ(seen.count(p), 1u);
+}
+
 TEST(BondLoop, ForcesMatchPlainLoopOnALattice)
 {
   const Body b = make_body(13, 10, 9, 3.0001, 0.0, 2e-4);
