@@ -6,7 +6,8 @@ across the loading axis (f s f, particles that leave are lost), side by side. Pr
 the wall time, the final box volume, the particles lost and the peak splitting stress (which
 must agree: nothing is lost before failure).
 
-Usage: bench/bench_boundary.py [--dx 4e-4] [--amp 700e6] [--tpost 60e-6] [--out DIR]
+Usage: bench/bench_boundary.py [--dx 4e-4] [--amp 700e6] [--tpost 60e-6] [--var NAME VALUE]
+                               [--out DIR]
 """
 
 import argparse
@@ -34,6 +35,8 @@ def run(workdir: Path, boundary: str, args) -> dict:
     cmd = [str(LMP), "-in", "in.brazil_53.61", "-log", "log.lammps", "-screen", "none",
            "-var", "dx", str(args.dx), "-var", "amp", str(args.amp), "-var", "tpost",
            str(args.tpost), "-var", "boundary", boundary, "-var", "ndump", "100000000"]
+    for name, value in args.var:
+        cmd += ["-var", name, value]
     started = time.time()
     subprocess.run(cmd, cwd=workdir, env=ENV, check=True, capture_output=True, timeout=3600)
     wall = time.time() - started
@@ -54,6 +57,8 @@ def main(argv=None):
     parser.add_argument("--amp", type=float, default=700e6, help="incident pulse (Pa)")
     parser.add_argument("--tpost", type=float, default=60e-6,
                         help="time simulated after failure (s)")
+    parser.add_argument("--var", nargs=2, action="append", default=[],
+                        metavar=("NAME", "VALUE"), help="another deck variable")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args(argv)
     out = args.out or Path(tempfile.mkdtemp(prefix="bench_boundary_"))

@@ -101,3 +101,19 @@ def test_fail_drop_quick_form(tmp_path):
     assert row, out
     assert float(row.group(1)) == pytest.approx(stored, abs=0.006)   # printed to 0.01 MPa
     assert "largest difference: peak" in out and "x faster" in out
+
+
+def test_boundary_quick_form(tmp_path):
+    """bench_boundary.py at dx = 1 mm (a horizon of 3 spacings), 40 us after failure: both
+    boxes run, the fixed one loses particles and stays smaller, and the peak is the same to
+    the printed digit (nothing is lost before failure). This case crashed in the bond table's
+    builder before its fix (a read after free once particles had been lost)."""
+    out = bench("bench_boundary.py", "--dx", "1e-3", "--var", "horizon", "0", "--tpost",
+                "40e-6", "--out", str(tmp_path))
+    rows = {m.group(1): (float(m.group(2)), int(m.group(3)))
+            for m in re.finditer(r"^\s+(shrink-wrapped|fixed, padded) \S+ \S+ \S+\s+[0-9.]+\s+"
+                                 r"([0-9.]+)\s+(\d+)", out, re.M)}
+    assert set(rows) == {"shrink-wrapped", "fixed, padded"}, out
+    assert rows["shrink-wrapped"][1] == 0 and rows["fixed, padded"][1] > 0
+    assert rows["fixed, padded"][0] < rows["shrink-wrapped"][0]
+    assert "peak difference +0.0000%" in out
