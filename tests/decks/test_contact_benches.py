@@ -19,14 +19,16 @@ import bench_gc_resolutions  # noqa: E402
 
 
 def test_offsets_quick_form(tmp_path, capsys):
-    """dx = 0.5 mm, contact hertz: four lattice offsets within 3% in the peak (measured
-    2.1%); the strain rate within 7% (measured 5.3%)."""
+    """The default model (dx = 0.3 mm, horizon 1.2 mm, m = 4, contact hertz): four lattice
+    offsets within 3% in the peak and the strain rate (measured 2.4% and 1.0%). At m = 3 the
+    peak is not yet invariant (4.9% at 0.4 mm, 6.0% at 0.5 mm with a 1.5 mm horizon,
+    doc/study.rst)."""
     out = tmp_path / "rows.json"
-    bench_contact_offsets.main(["--laws", "hertz", "--dx", "5e-4", "--json", str(out),
-                                "--out", str(tmp_path / "runs")])
+    bench_contact_offsets.main(["--laws", "hertz", "--dx", "3e-4", "--horizon", "1.2e-3",
+                                "--json", str(out), "--out", str(tmp_path / "runs")])
     rows = json.loads(out.read_text())
     assert len(rows) == 4
-    for key, bound in (("peak_MPa", 0.03), ("rate_per_s", 0.07)):
+    for key, bound in (("peak_MPa", 0.03), ("rate_per_s", 0.03)):
         values = [r[key] for r in rows]
         mean = sum(values) / 4
         assert max(abs(v / mean - 1) for v in values) < bound, (key, values)
