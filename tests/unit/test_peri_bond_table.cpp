@@ -138,6 +138,29 @@ Input input_of(const Body &b)
 
 constexpr double C = 1e22;    // micro-modulus
 
+// Every input bond appears once in the table, with its reference length (to r0_tol,
+// relative) and its weight class; each bond of the family once.
+void expect_every_bond_once(const BondTable &t, const Body &b, double r0_tol)
+{
+  EXPECT_EQ(t.nbonds() * 2, b.partner.size());
+  std::multiset<std::pair<int, int>> seen;
+  for (const auto &ch : t.chunks())
+    for (int c = ch.col_begin; c < ch.col_end; c++)
+      for (int l = 0; l < BondTable::WIDTH; l++) {
+        if (!(t.columns()[c].mask & (1u << l))) continue;
+        const int i = t.slot_atom()[ch.first + l], j = t.slot_atom()[t.partner(c, l)];
+        seen.insert({std::min(i, j), std::max(i, j)});
+        bool found = false;
+        for (int k = b.start[i]; k < b.start[i + 1]; k++)
+          if (b.partner[k] == j)
+            found = std::fabs(b.r0[k] - t.r0(c, l)) <= r0_tol * b.r0[k] &&
+                b.weight[k] == t.classes()[t.columns()[c].cls].weight;
+        EXPECT_TRUE(found);
+      }
+  EXPECT_EQ(seen.size(), t.nbonds());
+  for (const auto &p : seen) EXPECT_EQ(seen.count(p), 1u);
+}
+
 // the loop's per-slot arrays for a body
 struct Slots {
   std::vector<double> x, y, z, vol, fx, fy, fz;
@@ -277,22 +300,7 @@ TEST(BondTable, EveryBondOnceLatticeColumnsContiguous)
   const Body b = make_body(14, 11, 9, 3.0001, 0.0, 0.0);
   BondTable t;
   t.build(input_of(b).in);
-  EXPECT_EQ(t.nbonds() * 2, b.partner.size());    // each bond of the family once
-  // every input bond appears once in the table, with its reference length
-  std::multiset<std::pair<int, int>> seen;
-  for (const auto &ch : t.chunks())
-    for (int c = ch.col_begin; c < ch.col_end; c++)
-      for (int l = 0; l < BondTable::WIDTH; l++) {
-        if (!(t.columns()[c].mask & (1u << l))) continue;
-        const int i = t.slot_atom()[ch.first + l], j = t.slot_atom()[t.partner(c, l)];
-        seen.insert({std::min(i, j), std::max(i, j)});
-        const double r0 = t.r0(c, l);
-        bool found = false;
-        for (int k = b.start[i]; k < b.start[i + 1]; k++)
-          if (b.partner[k] == j) found = b.r0[k] == r0;
-        EXPECT_TRUE(found);
-      }
-  for (const auto &p : seen) EXPECT_EQ(seen.count(p), 1u);
+  expect_every_bond_once(t, b, 0.0);
   // a lattice without ghosts: partners of a column are consecutive slots
   EXPECT_DOUBLE_EQ(t.contiguous_share(), 1.0);
   EXPECT_EQ(t.classes().size(), 2u);    // two weights, one type pair
@@ -315,25 +323,9 @@ TEST(BondTable, EveryBondOnceWhenEachBondIsItsOwnClass)
   for (size_t k = 0; k < b.weight.size(); k++) b.weight[k] = 0.5 + b.r0[k] / (3.0001 * b.h);
   BondTable t;
   t.build(input_of(b).in);
-  EXPECT_EQ(t.nbonds() * 2, b.partner.size());
   std::set<double> weights(b.weight.begin(), b.weight.end());
   EXPECT_EQ(t.classes().size(), weights.size());
-  std::multiset<std::pair<int, int>> seen;
-  for (const auto &ch : t.chunks())
-    for (int c = ch.col_begin; c < ch.col_end; c++)
-      for (int l = 0; l < BondTable::WIDTH; l++) {
-        if (!(t.columns()[c].mask & (1u << l))) continue;
-        const int i = t.slot_atom()[ch.first + l], j = t.slot_atom()[t.partner(c, l)];
-        seen.insert({std::min(i, j), std::max(i, j)});
-        bool found = false;
-        for (int k = b.start[i]; k < b.start[i + 1]; k++)
-          if (b.partner[k] == j)
-            found = std::fabs(b.r0[k] - t.r0(c, l)) <= 1e-12 * b.r0[k] &&
-                b.weight[k] == t.classes()[t.columns()[c].cls].weight;
-        EXPECT_TRUE(found);
-      }
-  EXPECT_EQ(seen.size(), t.nbonds());
-  for (const auto &p : seen) EXPECT_EQ(seen.count(p), 1u);
+  expect_every_bond_once(t, b, 1e-12);
 }
 
 TEST(BondLoop, ForcesMatchPlainLoopOnALattice)
