@@ -59,6 +59,8 @@ MODEL_FLOOR = {"peak_stress_MPa": 0.01, "time_to_peak_s": 0.02, "strain_rate_per
                "equilibrium_ratio_at_peak": 0.02}
 WAVE_FLOOR = 0.01
 BOOTSTRAP = 24
+# the dispersion search starts from the decks' own bar (potentials/SHPB-bars.txt, steel-19mm)
+DECK_BAR_DIAMETER_MM = 19.0
 # relative noise of a summary table's peaks when it has too few rows to estimate it
 DEFAULT_SUMMARY_NOISE = 0.05
 WAVE_KEYS = tuple(f"{w}_{k}" for w in ("reflected", "transmitted") for k in range(WAVE_BINS))
@@ -321,11 +323,12 @@ class Simulator:
         per evaluation when every evaluation started from the baseline's pulse)."""
         with self.lock:
             tuned = {name: list(runs) for name, runs in self.tuned.items()}
+            rates = dict(self.rates)
 
         def log_pulses(name):
             """(baseline ln pulse or None, [(ln value, ln pulse)] of this effect)."""
             base, same = None, []
-            rate = self.rates.get(name, test.rate)
+            rate = rates.get(name, test.rate)
             for e, amp, got in tuned.get(name, ()):
                 y = math.log(amp * rate / got)
                 if not e:
@@ -355,7 +358,7 @@ class Simulator:
         # no baseline for this row yet: ln(pulse) against ln(rate) through the rows that
         # have one (a power law: the baseline's weak disc needs more pulse per unit rate at
         # higher rates), or in proportion to the rate from a single row
-        done = [(math.log(self.rates[name]), base) for name, (base, _) in
+        done = [(math.log(rates[name]), base) for name, (base, _) in
                 ((name, log_pulses(name)) for name in tuned) if base is not None]
         if effects or not done:
             return None
@@ -371,10 +374,9 @@ class Simulator:
         if done.exists():
             with self.lock:
                 self.reused += 1
-            if test.kind != "waveforms":
-                self.remember_pulse(test, effects, where)
             if test.kind == "waveforms":   # features from the run itself, as defined now
                 return feature_vector(reduce_smoothed(load_test(where)), test.span_s)
+            self.remember_pulse(test, effects, where)
             return np.array(json.loads(done.read_text())["features"], dtype=float)
         if where.exists():
             shutil.rmtree(where)           # an unfinished run: start it again
@@ -387,23 +389,19 @@ class Simulator:
         else:
             amplitude = self.start_amplitude(test, effects)
             try:
-                result = simulate(test.rate, where, resolution=self.resolution,
-                                  nranks=self.nranks, material=BASELINE_MATERIAL,
-                                  effects=effects, amplitude=amplitude, tolerance=0.03,
-                                  max_runs=5, quiet=True, **self.discretisation)
-                amp, peak = result.amplitude_Pa, result.summary["peak_stress_MPa"]
+                simulate(test.rate, where, resolution=self.resolution, nranks=self.nranks,
+                         material=BASELINE_MATERIAL, effects=effects, amplitude=amplitude,
+                         tolerance=0.03, max_runs=5, quiet=True, **self.discretisation)
             except PeriShpbError:
                 # the closest run stands, with its rate noted in summary.json; without one no
                 # run finished (a LAMMPS error): that error is the answer
                 if not (where / "summary.json").exists():
                     raise
-                info = json.loads((where / "summary.json").read_text())
-                amp, peak = info["pulse_amplitude_Pa"], jsonio.nan_for_none(
-                    info["peak_stress_MPa"])
+            info = json.loads((where / "summary.json").read_text())
             self.remember_pulse(test, effects, where)
             with self.lock:
-                self.lammps_runs += len(json.loads((where / "summary.json").read_text())["runs"])
-            values = np.array([peak])
+                self.lammps_runs += len(info["runs"])
+            values = np.array([jsonio.nan_for_none(info["peak_stress_MPa"])])
         done.write_text(jsonio.dumps({"effects": effects, "features": [
             None if not math.isfinite(v) else v for v in values]}) + "\n")
         with self.lock:
@@ -429,8 +427,8 @@ def stack(rows) -> np.ndarray:
 
 def start_value(name: str, tests: list, baseline: np.ndarray) -> float:
     """A first guess from the baseline's discrepancy (PMB strength grows like sqrt(E G_c);
-    a soft contact in series with the disc slows the loading; dispersion: the bar's own
-    diameter)."""
+    a soft contact in series with the disc slows the loading; dispersion: the decks' bar
+    diameter). An effect without a rule here is an error, not a silent default."""
     peak_ratio = np.array([t.values[0] / b[0] for t, b in zip(tests, baseline)])
     rates = np.array([t.rate for t in tests])
     gc_needed = BASELINE_GC * peak_ratio ** 2
@@ -458,7 +456,10 @@ def start_value(name: str, tests: list, baseline: np.ndarray) -> float:
         # a series spring: 1/loading rate grows by about 6.6 (MPa/us GPa/mm) / k (quick
         # resolution, 100 us pulses)
         return 6.6 * base_rate / (1.0 / q - 1.0) if q < 0.95 and base_rate > 0 else 200.0
-    return 19.0
+    if name == "bar_dispersion":
+        return DECK_BAR_DIAMETER_MM
+    raise PeriShpbError(f"diagnose has no start rule for effect {name!r}: add one to "
+                        "start_value beside its Candidate")
 
 
 def safe_start(candidate: Candidate, value: float) -> float:
