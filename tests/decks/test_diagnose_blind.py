@@ -42,11 +42,12 @@ def run(*args):
     return proc.stdout
 
 
-# A known defect, tracked in the diagnosis issue (start values and the search's stopping rule):
-# on the Hertz-contact model the dispersion search stops next to its start value, the bar's
-# own 19 mm diameter (fitted 18.84 mm against 22.85 planted, -17.6%, on 2026-12-18). Strict:
-# the day the search finds it within 15%, this test fails and the mark must go.
-KNOWN_BIAS = {"bar_dispersion": "the dispersion fit stays near its 19 mm start (-17.6%)"}
+# Known defects, tracked in the diagnosis issue, as strict xfails: the day the search finds
+# the planted value within the tolerance, the test fails and the mark must go. None at
+# present. (bar_dispersion had one on the Hertz model with fixed contact weights: it stopped
+# next to its 19 mm start, 18.84 against 22.85 planted; with the contact points' carried
+# shares it fits 23.12, +1.2%, CI of 2026-12-18. Its start bias is still the issue's.)
+KNOWN_BIAS = {}
 
 
 def cases():
