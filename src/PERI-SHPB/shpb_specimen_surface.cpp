@@ -38,6 +38,20 @@ double DiscSurface::pole(int load_axis, int side) const
   return centre(load_axis) - side * radius_ * std::cos(0.5 * flat_angle_);
 }
 
+namespace {
+
+  // The number of pieces of at most `spacing` that cover `length`: a length that is a whole
+  // number of spacings to round-off is that many pieces. The spacing comes from a sum over the
+  // particles, whose last bits depend on the number of ranks: a plain ceil made the 5 mm disc
+  // 50 rows of points on one rank and 51 on two (the contact then differed by 2e-6 before any
+  // damage and 0.18% at the peak).
+  long intervals(double length, double spacing)
+  {
+    return std::max(1L, (long) std::ceil(length / spacing * (1.0 - 1e-9)));
+  }
+
+}    // namespace
+
 std::vector<SurfaceSample> DiscSurface::facing(int load_axis, int side, double sector_angle,
                                                double spacing) const
 {
@@ -52,7 +66,7 @@ std::vector<SurfaceSample> DiscSurface::facing(int load_axis, int side, double s
   const int t_axis = 3 - dim_ - load_axis;
   const double cb = centre(load_axis), ct = centre(t_axis);
 
-  const long nz = std::max(1L, (long) std::ceil((hi_ - lo_) / spacing));
+  const long nz = intervals(hi_ - lo_, spacing);
   const double dz = (hi_ - lo_) / (double) nz;
   std::vector<SurfaceSample> samples;
   auto add_row = [&](double b, double t, double projected_width) {
@@ -70,7 +84,7 @@ std::vector<SurfaceSample> DiscSurface::facing(int load_axis, int side, double s
   // the flat: b fixed, uniform in t
   if (alpha > 0.0) {
     const double half = radius_ * std::sin(alpha);
-    const long n = std::max(1L, (long) std::ceil(2.0 * half / spacing));
+    const long n = intervals(2.0 * half, spacing);
     const double dt = 2.0 * half / (double) n;
     for (long j = 0; j < n; j++)
       add_row(cb - side * radius_ * std::cos(alpha), ct - half + (j + 0.5) * dt, dt);
@@ -78,7 +92,7 @@ std::vector<SurfaceSample> DiscSurface::facing(int load_axis, int side, double s
   // the arcs, phi from the pole: b = cb - side R cos phi, t = ct +- R sin phi; a piece
   // [phi1, phi2] projects onto R (sin phi2 - sin phi1) of the face
   const double arc = radius_ * (sector_angle - alpha);
-  const long n = std::max(1L, (long) std::ceil(arc / spacing));
+  const long n = intervals(arc, spacing);
   const double dphi = (sector_angle - alpha) / (double) n;
   for (int sign : {-1, 1})
     for (long j = 0; j < n; j++) {

@@ -73,10 +73,11 @@ def test_scatter_quick_form():
                 "--gc-step", "0")
     peaks = [float(v) for v in re.findall(r"peak transmitted strain (\S+)", out)]
     assert len(peaks) == 2 and all(1e-5 < p < 1e-2 for p in peaks)
-    # the transmitted peak does not depend on the rank count beyond round-off grown by the
-    # fracture: identical to 7 digits with the penalty contact, 1.5e-4 apart on 1 and 2 ranks
-    # with the Hertz contact of the default model (2026-12-18; not yet traced to its sum)
-    assert peaks[1] == pytest.approx(peaks[0], rel=1e-3)
+    # the transmitted peak does not depend on the rank count: identical to the 7 digits printed.
+    # (It was 1.5e-4, later 1.8e-3, apart on 1 and 2 ranks with the Hertz contact: the surface
+    # points came from a spacing whose last bits depend on the rank count, and a plain ceil
+    # turned 50 rows of points into 51 on two ranks; DiscSurface now counts whole pieces.)
+    assert peaks[1] == pytest.approx(peaks[0], rel=1e-6)
 
 
 def test_fail_drop_quick_form(tmp_path):

@@ -236,6 +236,23 @@ TEST(DiscSurface, ArcSamplesLieOnTheCircleAndTileTheProjectedArea)
   }
 }
 
+// The spacing the fix passes comes from a sum over the particles, whose last bits depend on
+// the number of ranks: the samples must not. 5 mm is 50 pieces of 0.1 mm whichever side of
+// 1e-4 the spacing's round-off falls (a plain ceil made it 51 on two ranks).
+TEST(DiscSurface, SampleCountsDoNotDependOnTheSpacingsLastBits)
+{
+  const DiscSurface disc(2, 0.0, 0.0, 0.005, 0.0, 0.005);
+  const double sector = 30.0 * 3.14159265358979 / 180.0;
+  const size_t exact = disc.facing(1, 1, sector, 1e-4).size();
+  EXPECT_EQ(exact % 50, 0u);    // whole rows of 50 points through the thickness
+  for (double ulps : {-4.0, -1.0, 1.0, 4.0}) {
+    const double h = 1e-4 * (1.0 + ulps * 2.2e-16);
+    EXPECT_EQ(disc.facing(1, 1, sector, h).size(), exact) << ulps;
+  }
+  // a real change of the spacing still changes the sampling
+  EXPECT_GT(disc.facing(1, 1, sector, 0.99e-4).size(), exact);
+}
+
 TEST(DiscSurface, FlatsAndAxisConventions)
 {
   // axis y: c1 c2 are x and z; loading along z
