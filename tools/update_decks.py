@@ -34,6 +34,8 @@ def main(argv=None):
     if study["resolution"] != "default":
         raise SystemExit(f"the study ran at resolution {study['resolution']}; the decks carry "
                          "the default resolution's calibration")
+    # every deck's new text first, so that a refused row leaves all decks as they were
+    updates = []
     for row in study["per_rate"]:
         rate = row["strain_rate_per_s"]
         deck = DECKS / f"in.brazil_{rate:g}"
@@ -43,9 +45,10 @@ def main(argv=None):
             raise SystemExit(f"{rate:g} 1/s: the inversion did not reach the measured peak")
         amp = f"{row['pulse_amplitude_MPa']:.6g}e6"
         gc = f"{row['inverted_gc_J_m2']:.6g}"
-        text = rewrite(rewrite(deck.read_text(), "amp", amp), "gc", gc)
+        updates.append((deck, rewrite(rewrite(deck.read_text(), "amp", amp), "gc", gc)))
         print(f"{deck.name}: amp {amp} Pa, gc {gc} J/m^2")
-        if not args.dry_run:
+    if not args.dry_run:
+        for deck, text in updates:
             deck.write_text(text)
 
 

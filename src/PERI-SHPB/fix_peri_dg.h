@@ -13,6 +13,7 @@ FixStyle(peri/dg,FixPeriDG);
 
 #include "atom.h"
 #include "fix.h"
+#include "peri_atom_lookup.h"
 #include "peri_quadrature.h"
 
 #include <memory>
@@ -86,14 +87,10 @@ class FixPeriDG : public Fix {
   }
 
   // The local index of the partner with ID partner_tag (owned or ghost), or -1 when no such
-  // atom is here. atom->map alone is not enough: after delete_atoms its array keeps stale
-  // entries above map_tag_max.
+  // atom is here (checked_local_index)
   int local_partner(tagint partner_tag) const
   {
-    if (partner_tag <= 0 || partner_tag > atom->map_tag_max) return -1;
-    const int j = atom->map(partner_tag);
-    if (j < 0 || j >= atom->nlocal + atom->nghost || atom->tag[j] != partner_tag) return -1;
-    return j;
+    return checked_local_index(atom, partner_tag, atom->nlocal + atom->nghost);
   }
   // Stop if some owned atom's ID is not the one it had when the family was built
   // (delete_atoms ... compress yes, reset_atoms id): every partner ID would name another atom

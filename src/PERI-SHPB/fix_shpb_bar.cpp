@@ -8,6 +8,7 @@
 #include "fix_shpb_bar.h"
 
 #include "fix_peri_dg.h"
+#include "peri_atom_lookup.h"
 
 #include "shpb_bar_solver.h"
 #include "shpb_dispersion.h"
@@ -933,14 +934,6 @@ void FixShpbBar::build_contact_points(double spacing)
   point_weight.assign(point_ref.size(), 1.0);
 }
 
-int FixShpbBar::owned_atom(tagint owner) const
-{
-  if (owner <= 0 || owner > atom->map_tag_max) return -1;
-  const int i = atom->map(owner);
-  if (i < 0 || i >= atom->nlocal || atom->tag[i] != owner) return -1;
-  return i;
-}
-
 double FixShpbBar::carried_share(int i) const
 {
   // the penalty contact acts on particle centres, each its own point, as it always did
@@ -973,9 +966,10 @@ void FixShpbBar::locate_points(double s_free)
   // with it, and a lost one is gone
   point_sums.assign(2 * npoints, 0.0);
   owner_carry.assign(owner_tag.size(), 0.0);
+  owner_local.resize(owner_tag.size());
   for (size_t p = 0; p < npoints; p++)
     for (long e = owner_start[p]; e < owner_start[p + 1]; e++) {
-      const int i = owned_atom(owner_tag[e]);
+      const int i = owner_local[e] = checked_local_index(atom, owner_tag[e], atom->nlocal);
       if (i < 0) continue;
       owner_carry[e] = owner_weight[e] * carried_share(i);
       point_sums[p] += owner_carry[e] * (x[i][axis] - owner_ref[e]);
@@ -1048,8 +1042,8 @@ void FixShpbBar::apply_contact(double force)
     const double w = point_measure[p] * point_weight[p] * law->energy(g);
     for (long e = owner_start[p]; e < owner_start[p + 1]; e++) {
       energy += owner_weight[e] * w / owner_volume[e];
-      if (owner_carry[e] == 0.0) continue;
-      const int i = owned_atom(owner_tag[e]);
+      const int i = owner_local[e];    // found by locate_points this step
+      if (i < 0 || owner_carry[e] == 0.0) continue;
       f[i][axis] += side * owner_carry[e] * point_measure[p] * traction / owner_volume[e];
     }
     count += 1.0;

@@ -93,8 +93,10 @@ class FixShpbBar : public Fix {
   std::vector<double> point_sums, point_gap;    // work arrays of a step
   // what still carries each point: per owner entry its weight times its carried share
   // (carried_share; 0 when not owned here), per point their sum, the share of the point's
-  // area that still bears load; the point sits at their weighted mean displacement
+  // area that still bears load; the point sits at their weighted mean displacement.
+  // owner_local: each entry's local index this step (-1: not owned here), from locate_points
   std::vector<double> point_weight, owner_carry;
+  std::vector<int> owner_local;
   std::vector<double> peak_penetration;    // rank 0: the points at the largest force
   double force_peak;
   double width_moment, width_extent;    // loaded half-widths at the last step
@@ -132,9 +134,6 @@ class FixShpbBar : public Fix {
   void restore_contact_points(const double *record, size_t n);
   std::vector<double> pack_contact() const;
   void locate_points(double s_free);
-  // the local index of the owned atom with ID owner, or -1 (not here, lost or deleted: the
-  // array map keeps stale entries after delete_atoms, so the ID is checked)
-  int owned_atom(tagint owner) const;
   // the share of its weight that owned atom i carries (PeriShpb::carried_share)
   double carried_share(int i) const;
   void apply_contact(double force);
