@@ -73,3 +73,8 @@ def test_a_shrink_wrapped_box_is_still_available_and_loses_nothing(tmp_path):
 def test_an_unknown_boundary_is_refused(tmp_path):
     with pytest.raises(AssertionError, match="boundary must be f"):
         run_deck("53.61", tmp_path, ("dx", 1e-3), ("horizon", 0), ("boundary", "p"))
+
+
+def test_a_negative_padding_is_refused(tmp_path):
+    with pytest.raises(AssertionError, match="box_pad must be >= 0"):
+        run_deck("53.61", tmp_path, ("dx", 1e-3), ("horizon", 0), ("box_pad", -1e-3))
