@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import jsonio
+from . import jsonio, rate_match
 from .compare import max_rms_percent
 from .data import check_summary_rates, load_test, test_set_contents
 from .errors import PeriShpbError, ReductionError
@@ -61,6 +61,9 @@ WAVE_FLOOR = 0.01
 BOOTSTRAP = 24
 # the dispersion search starts from the decks' own bar (potentials/SHPB-bars.txt, steel-19mm)
 DECK_BAR_DIAMETER_MM = 19.0
+# a sensitivity of the peak to the rate measured at one value of an effect stands for values
+# up to this factor away (diagnose.Simulator.known_sensitivity)
+NEAR_SENSITIVITY = 1.5
 # relative noise of a summary table's peaks when it has too few rows to estimate it
 DEFAULT_SUMMARY_NOISE = 0.05
 WAVE_KEYS = tuple(f"{w}_{k}" for w in ("reflected", "transmitted") for k in range(WAVE_BINS))
@@ -292,6 +295,7 @@ class Simulator:
         self.lammps_runs = 0
         self.tuned = {}        # test name -> [(effects, pulse amplitude, strain rate reached)]
         self.rates = {}        # test name -> its target strain rate
+        self.sensitivities = {}  # test name -> [(effects, d ln peak / d ln rate measured)]
         self.started = time.time()
 
     def directory(self, test: MeasuredTest, effects: dict) -> Path:
@@ -300,16 +304,44 @@ class Simulator:
         return self.root / test.name / tag
 
     def remember_pulse(self, test: MeasuredTest, effects: dict, where: Path):
-        """Note the pulse a summary row's evaluation was tuned to (from its summary.json)."""
+        """Note the pulse a summary row's evaluation was tuned to, and the sensitivity of
+        its peak to the rate when its runs measure one (from its summary.json)."""
         try:
             info = json.loads((where / "summary.json").read_text())
             amp, got = float(info["pulse_amplitude_Pa"]), float(info["strain_rate_per_s"])
-        except (OSError, KeyError, TypeError, ValueError):
+            runs = rate_match.points_of(info.get("runs", []))
+        except (OSError, KeyError, TypeError, ValueError, AttributeError):
             return
-        if math.isfinite(amp) and math.isfinite(got) and amp > 0 and got > 0:
-            with self.lock:
+        s = rate_match.sensitivity(runs, test.rate)
+        with self.lock:
+            if math.isfinite(amp) and math.isfinite(got) and amp > 0 and got > 0:
                 self.tuned.setdefault(test.name, []).append((dict(effects), amp, got))
                 self.rates[test.name] = test.rate
+            if s is not None:
+                self.sensitivities.setdefault(test.name, []).append((dict(effects), s))
+
+    def known_sensitivity(self, test: MeasuredTest, effects: dict) -> tuple[float | None, str]:
+        """The sensitivity of this row's peak to the rate measured by an earlier evaluation
+        of the same model: the baseline's for the baseline; for one effect, that of the
+        nearest value of the same effect no more than a factor NEAR_SENSITIVITY away (it
+        moves with the value: 0.0-0.14 for rate_gc_linear at 51 J/m^2 per 1/s, 0.14-0.95
+        for bar_dispersion at 13 mm). (None, '') when there is none."""
+        with self.lock:
+            known = list(self.sensitivities.get(test.name, ()))
+        if not effects:
+            same = [s for e, s in known if not e]
+            return (float(np.median(same)), "the baseline's earlier runs") if same else \
+                (None, "")
+        if len(effects) != 1:
+            return None, ""
+        (name, value), = effects.items()
+        near = [(abs(math.log(e[name] / value)), e[name], s) for e, s in known
+                if set(e) == {name} and e[name] > 0 and value > 0]
+        near = [n for n in near if n[0] <= math.log(NEAR_SENSITIVITY)]
+        if not near:
+            return None, ""
+        _, at, s = min(near)
+        return s, f"an earlier evaluation of this row at {name} = {at:.4g}"
 
     def start_amplitude(self, test: MeasuredTest, effects: dict) -> float | None:
         """The pulse an evaluation starts from. Every pulse already tuned is first scaled to
@@ -386,31 +418,73 @@ class Simulator:
                               quiet=True, **run_window(test.span_s, effects),
                               **self.discretisation)
             values = feature_vector(reduce_smoothed(load_test(where)), test.span_s)
+            done.write_text(jsonio.dumps({"effects": effects, "features": [
+                None if not math.isfinite(v) else v for v in values]}) + "\n")
         else:
-            amplitude = self.start_amplitude(test, effects)
-            try:
-                simulate(test.rate, where, resolution=self.resolution, nranks=self.nranks,
-                         material=BASELINE_MATERIAL, effects=effects, amplitude=amplitude,
-                         tolerance=0.03, max_runs=5, quiet=True, **self.discretisation)
-            except PeriShpbError:
-                # the closest run stands, with its rate noted in summary.json; without one no
-                # run finished (a LAMMPS error): that error is the answer
-                if not (where / "summary.json").exists():
-                    raise
-            info = json.loads((where / "summary.json").read_text())
-            self.remember_pulse(test, effects, where)
-            with self.lock:
-                self.lammps_runs += len(info["runs"])
-            values = np.array([jsonio.nan_for_none(info["peak_stress_MPa"])])
-        done.write_text(jsonio.dumps({"effects": effects, "features": [
-            None if not math.isfinite(v) else v for v in values]}) + "\n")
+            values = self.run_summary_row(test, effects, where)
         with self.lock:
             self.made += 1
         return np.array([math.nan if v is None else v for v in values], dtype=float)
 
+    def run_summary_row(self, test: MeasuredTest, effects: dict, where: Path) -> np.ndarray:
+        """Simulate a summary row: tune the pulse until rate_match accepts the runs, then
+        its peak carried to the row's rate (rate_match.carried). features.json records the
+        carried peak, the sensitivity used and where it came from."""
+        amplitude = self.start_amplitude(test, effects)
+        known, known_source = self.known_sensitivity(test, effects)
+
+        def accept(history):
+            return rate_match.accepted([rate_match.RatePoint(
+                r.summary["strain_rate_per_s"], r.summary["peak_stress_MPa"]) for r in history],
+                test.rate, known)
+
+        try:
+            simulate(test.rate, where, resolution=self.resolution, nranks=self.nranks,
+                     material=BASELINE_MATERIAL, effects=effects, amplitude=amplitude,
+                     tolerance=rate_match.RATE_ACCEPT, accept=accept, max_runs=5, quiet=True,
+                     **self.discretisation)
+        except PeriShpbError:
+            # the closest run stands, with its rate noted in summary.json; without one no run
+            # finished (a LAMMPS error): that error is the answer
+            if not (where / "summary.json").exists():
+                raise
+        info = json.loads((where / "summary.json").read_text())
+        self.remember_pulse(test, effects, where)
+        with self.lock:
+            self.lammps_runs += len(info["runs"])
+        match = rate_match.carried(rate_match.points_of(info["runs"]), test.rate, known,
+                                   known_source)
+        peak = match.peak if match is not None else math.nan
+        record = {"effects": effects, "features": [peak if math.isfinite(peak) else None]}
+        if match is not None:
+            record["rate_match"] = {"simulated_rate_per_s": test.rate * math.exp(match.miss),
+                                    "simulated_peak_MPa": float(info["peak_stress_MPa"]),
+                                    "sensitivity": match.sensitivity, "source": match.source}
+        (where / "features.json").write_text(jsonio.dumps(record) + "\n")
+        return np.array([peak])
+
+    def knows(self, effects: dict) -> bool:
+        """Whether some summary row has tuned a pulse for this combination of effects (at
+        any values): the baseline's, or an effect's own."""
+        with self.lock:
+            return any(set(e) == set(effects) for runs in self.tuned.values()
+                       for e, _, _ in runs)
+
     def evaluate(self, tests: list, effects: dict) -> np.ndarray:
-        """Features [test, feature] of every test under `effects`, the runs in parallel."""
-        futures = [self.pool.submit(self.one, t, effects) for t in tests]
+        """Features [test, feature] of every test under `effects`, the runs in parallel; the
+        first evaluation of an effect on summary rows runs one row (the middle rate) before
+        the others, so that they start from its pulse's shift (start_amplitude) instead of
+        the baseline's pulse, which was 30% off the pulse the effect needs in the median of
+        the first evaluations of Table 2 (specimen_modulus at 1 600 GPa needs three times
+        the baseline's pulse per unit rate, rate_gc_linear at 50 J/m^2 per 1/s half)."""
+        first = None
+        summary = [k for k, t in enumerate(tests) if t.kind == "summary"]
+        if effects and len(summary) > 1 and not self.knows(effects):
+            first = sorted(summary, key=lambda k: tests[k].rate)[len(summary) // 2]
+            leader = self.pool.submit(self.one, tests[first], effects)
+            leader.result()
+        futures = [self.pool.submit(self.one, t, effects) if k != first else leader
+                   for k, t in enumerate(tests)]
         return np.array([f.result() for f in futures], dtype=object)
 
 
@@ -564,6 +638,47 @@ def inertia_share(tests: list, baseline: np.ndarray) -> float | None:
 # --------------------------------------------------------------------------- command
 
 
+class SearchesLeft:
+    """How much of the searches is left, for the progress line: each search makes at most
+    `max_evaluations` evaluations of every test, so what is left is at most the evaluations
+    the unfinished searches have not reported, at the pace of the runs made so far (a
+    search that converges or gives up ends sooner)."""
+
+    def __init__(self, names, max_evaluations: int, tests: int, made_before: int,
+                 clock=time.time):
+        self.max_evaluations, self.tests, self.made_before = max_evaluations, tests, made_before
+        self.left = {n: max_evaluations for n in names}
+        self.clock, self.start = clock, clock()
+        self.lock = threading.Lock()
+
+    def evaluated(self, name: str, count: int):
+        with self.lock:
+            self.left[name] = min(self.left[name], max(self.max_evaluations - count, 0))
+
+    def finished(self, name: str):
+        with self.lock:
+            self.left[name] = 0
+
+    def runs_left(self) -> int:
+        with self.lock:
+            return sum(self.left.values()) * self.tests
+
+    def seconds_left(self, made: int) -> float | None:
+        """At most this long, at the pace of the runs made since the searches began."""
+        done = made - self.made_before
+        elapsed = self.clock() - self.start
+        if done <= 0 or elapsed <= 0:
+            return None
+        return self.runs_left() / (done / elapsed)
+
+    def describe(self, made: int) -> str:
+        seconds = self.seconds_left(made)
+        if seconds is None:
+            return ""
+        return (f"; at most {self.runs_left()} test runs left, about "
+                f"{seconds / 60:.0f} min at this pace")
+
+
 def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              jobs: int | None = None, effects: list | None = None, max_evaluations: int = 5,
              quiet: bool = False, seed: int = 0, horizon: float | None = DEFAULT_HORIZON_M,
@@ -621,14 +736,20 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     say(f"baseline: misfit {chi2_base.sum():.1f} over {int(np.isfinite(measured).sum())} "
         f"features; peak error {error_before['peak_stress_MPa']['rms_percent']:.1f}% RMS")
 
+    left = SearchesLeft(names, max_evaluations, len(tests), simulator.made)
+
     def report(candidate, value, total, count):
+        left.evaluated(candidate.name, count)
         say(f"  {candidate.name} = {value:.4g} {EFFECTS[candidate.name].unit}: misfit "
-            f"{total:.1f} (baseline {chi2_base.sum():.1f}), evaluation {count}")
+            f"{total:.1f} (baseline {chi2_base.sum():.1f}), evaluation {count}"
+            f"{left.describe(simulator.made)}")
 
     fits, evaluations = {}, {}
     with ThreadPoolExecutor(max_workers=len(names)) as pool:
         futures = {n: pool.submit(search, CANDIDATES[n], tests, baseline, measured, sigma,
                                   chi2_base, simulator, max_evaluations, report) for n in names}
+        for n, f in futures.items():
+            f.add_done_callback(lambda _, n=n: left.finished(n))
         for n, f in futures.items():
             fits[n], evaluations[n] = f.result()
     simulator.pool.shutdown()

@@ -86,14 +86,18 @@ def next_point(evaluated: dict, bounds: tuple, step: float, tolerance: float):
 def minimise(evaluate_many, u0: float, step: float, bounds: tuple, max_evaluations: int,
              tolerance: float = 0.02, give_up=None) -> tuple[dict, str]:
     """One-dimensional minimisation: `evaluate_many(list of u)` returns their misfits (the
-    first bracket u0 - step, u0, u0 + step is evaluated at once); then one point at a time
+    first bracket is u0, then u0 - step and u0 + step at once); then one point at a time
     from next_point, the step halving once the minimum is bracketed and growing by half
     while the search walks towards it. `give_up(totals)` may end the search early with a
     reason. Returns ({u: misfit}, why the search stopped)."""
     lo, hi = bounds
     u0 = float(np.clip(u0, lo + step, hi - step))
-    first = [u0 - step, u0, u0 + step]
-    totals = dict(zip(first, evaluate_many(first)))
+    # the start first, then its two neighbours at once: a simulator that tunes each run (a
+    # summary row's pulse) starts the neighbours from the start's tuned runs; the parallel
+    # runs are few enough (diagnose: 2 at a time) that the other searches fill them meanwhile
+    totals = {u0: evaluate_many([u0])[0]}
+    sides = [u0 - step, u0 + step]
+    totals.update(zip(sides, evaluate_many(sides)))
     while len(totals) < max_evaluations:
         reason = give_up(totals) if give_up is not None else None
         if reason:

@@ -302,9 +302,10 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
              tmax: float | None = None, material: str = "ZrB2-SiC", tolerance: float = 0.02,
              max_runs: int = 6, quiet: bool = False, effects: dict | None = None,
              horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT,
-             fail_drop: float = 0.2) -> RunResult:
+             fail_drop: float = 0.2, accept=None) -> RunResult:
     """Run the test at `rate`, adjusting the pulse amplitude until the specimen gauge's strain
-    rate is within `tolerance` of it; `out` ends up holding the final run in the measured-data
+    rate is within `tolerance` of it (or, given `accept`, until accept(runs so far) is true;
+    a run beyond `tolerance` is still an error); `out` ends up holding the final run in the measured-data
     format plus summary.json, the deck, the log and damage dumps. `effects` ({name: value},
     see EFFECTS) plant model extensions; the law of an rate_gc_* effect replaces the
     material's. `horizon` (m; None: 3 spacings) and `contact` (CONTACTS) complete the
@@ -329,7 +330,8 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
             print(f"  run {k + 1}: amplitude {amp / 1e6:.2f} MPa -> strain rate {got:.3f} 1/s "
                   f"(target {rate:g}), peak {result.summary['peak_stress_MPa']:.1f} MPa, "
                   f"{result.wall_s:.0f} s", flush=True)
-        if abs(got / rate - 1) <= tolerance:
+        done = accept(history) if accept is not None else abs(got / rate - 1) <= tolerance
+        if done:
             break
         amp = next_amplitude(history, rate)
     best = min(history, key=lambda r: abs(r.summary["strain_rate_per_s"] / rate - 1))
