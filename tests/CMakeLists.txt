@@ -21,9 +21,16 @@ gtest_discover_tests(test_peri_fragments TEST_PREFIX "peri_fragments." PROPERTIE
 set(PYTHON_EXE /usr/bin/python3)
 file(GLOB DECK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_*.py)
 # the blind diagnoses take minutes each: one ctest entry per case, so that they run in
-# parallel and each has its own time limit
-set(DIAGNOSE_BLIND_CASES null rate_gc_linear rate_gc_power specimen_modulus contact_compliance
-  bar_dispersion)
+# parallel and each has its own time limit; the cases are the null one and one per effect of
+# the registry (python/peri_shpb/effects), read from it, so a new effect gets its entry
+execute_process(
+  COMMAND ${PYTHON_EXE} -c "import sys; sys.path.insert(0, sys.argv[1]); from peri_shpb.effects import EFFECTS; print(';'.join(['null', *EFFECTS]), end='')" ${PROJECT_SOURCE_DIR}/python
+  OUTPUT_VARIABLE DIAGNOSE_BLIND_CASES RESULT_VARIABLE blind_rc ERROR_VARIABLE blind_err)
+if(NOT blind_rc EQUAL 0)
+  message(FATAL_ERROR "could not read the effect registry with ${PYTHON_EXE}: ${blind_err}")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/python/peri_shpb/effects/__init__.py)
 foreach(test_file ${DECK_TESTS})
   get_filename_component(test_name ${test_file} NAME_WE)
   if(test_name STREQUAL "test_diagnose_blind")

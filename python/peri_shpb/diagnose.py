@@ -36,6 +36,8 @@ import numpy as np
 from . import jsonio, rate_match
 from .compare import max_rms_percent
 from .data import check_summary_rates, load_test, test_set_contents
+from .effects import Discrepancy, Search
+from .effects.bar_dispersion import DECK_BAR_DIAMETER_MM  # noqa: F401 (the dispersion start)
 from .errors import PeriShpbError, ReductionError
 from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
@@ -59,8 +61,6 @@ MODEL_FLOOR = {"peak_stress_MPa": 0.01, "time_to_peak_s": 0.02, "strain_rate_per
                "equilibrium_ratio_at_peak": 0.02}
 WAVE_FLOOR = 0.01
 BOOTSTRAP = 24
-# the dispersion search starts from the decks' own bar (potentials/SHPB-bars.txt, steel-19mm)
-DECK_BAR_DIAMETER_MM = 19.0
 # a sensitivity of the peak to the rate measured at one value of an effect stands for values
 # up to this factor away (diagnose.Simulator.known_sensitivity)
 NEAR_SENSITIVITY = 1.5
@@ -69,36 +69,10 @@ DEFAULT_SUMMARY_NOISE = 0.05
 WAVE_KEYS = tuple(f"{w}_{k}" for w in ("reflected", "transmitted") for k in range(WAVE_BINS))
 
 
-@dataclass(frozen=True)
-class Candidate:
-    """How `diagnose` searches an effect's parameter: on its logarithm or itself, within
-    bounds (parameter units), from a start computed from the baseline's discrepancy."""
-    name: str
-    log: bool
-    bounds: tuple
-    step: float               # initial step in the coordinate
-    baseline: str             # what the baseline model is in this parameter
-    baseline_end: int = 0     # -1 / +1: the baseline is the limit at the lower / upper bound
-
-    def to_u(self, value: float) -> float:
-        return math.log(value) if self.log else value
-
-    def to_value(self, u: float) -> float:
-        return math.exp(u) if self.log else u
-
-    @property
-    def u_bounds(self) -> tuple:
-        return tuple(self.to_u(b) for b in self.bounds)
-
-
-CANDIDATES = {c.name: c for c in (
-    Candidate("rate_gc_linear", True, (0.3, 300.0), 0.3, "a = 0", -1),
-    Candidate("rate_gc_power", False, (0.05, 4.0), 0.2, "not nested (n = 0 doubles G_c)"),
-    Candidate("specimen_modulus", True, (100.0, 2000.0), 0.1, "E = 500 GPa"),
-    Candidate("contact_compliance", True, (0.5, 500.0), 0.4, "k infinite (the Hertz contact alone)", 1),
-    Candidate("bar_dispersion", True, (2.0, 100.0), 0.4, "d = 0 (1D bars)", -1),
-)}
-assert set(CANDIDATES) == set(EFFECTS)
+# how diagnose searches each effect (bounds, step, what the baseline is in its parameter):
+# the registry's, one entry per effect (effects/)
+Candidate = Search
+CANDIDATES = {name: effect.search for name, effect in EFFECTS.items()}
 
 
 # --------------------------------------------------------------------------- features
@@ -500,40 +474,13 @@ def stack(rows) -> np.ndarray:
 
 
 def start_value(name: str, tests: list, baseline: np.ndarray) -> float:
-    """A first guess from the baseline's discrepancy (PMB strength grows like sqrt(E G_c);
-    a soft contact in series with the disc slows the loading; dispersion: the decks' bar
-    diameter). An effect without a rule here is an error, not a silent default."""
-    peak_ratio = np.array([t.values[0] / b[0] for t, b in zip(tests, baseline)])
-    rates = np.array([t.rate for t in tests])
-    gc_needed = BASELINE_GC * peak_ratio ** 2
-    if name == "rate_gc_linear":
-        a = (gc_needed - BASELINE_GC) / rates
-        a = a[a > 0]
-        return float(np.exp(np.mean(np.log(a)))) if a.size else 1.0
-    if name == "rate_gc_power":
-        ok = (gc_needed > BASELINE_GC) & (np.abs(np.log(rates / 10.0)) > 0.1)
-        n = np.log(gc_needed[ok] / BASELINE_GC - 1 + 1e-12) / np.log(rates[ok] / 10.0)
-        n = n[(n > 0) & np.isfinite(n)]
-        return float(np.median(n)) if n.size else 1.0
-    waveform = [k for k, t in enumerate(tests) if t.kind == "waveforms"]
-    if name == "specimen_modulus":
-        j = FEATURES.index("stress_strain_slope_GPa")
-        ratios = [tests[k].values[j] / baseline[k][j] for k in waveform
-                  if math.isfinite(tests[k].values[j] / baseline[k][j])]
-        return 500.0 * float(np.median(ratios) if ratios else np.median(peak_ratio) ** 2)
-    if name == "contact_compliance":
-        j = FEATURES.index("loading_rate_MPa_per_us")
-        q = [tests[k].values[j] / baseline[k][j] for k in waveform
-             if math.isfinite(tests[k].values[j] / baseline[k][j])]
-        q = float(np.median(q)) if q else 1.0
-        base_rate = float(np.median([baseline[k][j] for k in waveform])) if waveform else 0.0
-        # a series spring: 1/loading rate grows by about 6.6 (MPa/us GPa/mm) / k (quick
-        # resolution, 100 us pulses)
-        return 6.6 * base_rate / (1.0 / q - 1.0) if q < 0.95 and base_rate > 0 else 200.0
-    if name == "bar_dispersion":
-        return DECK_BAR_DIAMETER_MM
-    raise PeriShpbError(f"diagnose has no start rule for effect {name!r}: add one to "
-                        "start_value beside its Candidate")
+    """A first guess from the baseline's discrepancy: the start rule of the effect's entry
+    in the registry (effects/<name>.py). An effect the registry does not hold is an error,
+    not a silent default."""
+    if name not in EFFECTS:
+        raise PeriShpbError(f"diagnose has no start rule for effect {name!r}: add it to the "
+                            "effects package (one file with its EFFECT, one line in MODULES)")
+    return float(EFFECTS[name].start(Discrepancy(tests, baseline)))
 
 
 def safe_start(candidate: Candidate, value: float) -> float:

@@ -20,6 +20,7 @@ import numpy as np
 
 from . import jsonio
 from .data import ShpbTest, TestSetup, load_test, write_test
+from .effects import BASELINE_GC, BASELINE_MATERIAL, EFFECTS, Effect  # noqa: F401 (re-exported)
 from .rundir import load_run, read_bar_record
 from .errors import PeriShpbError
 from .lammps import run_deck
@@ -59,10 +60,10 @@ BAR = dict(bar_youngs_modulus_Pa=190e9, bar_density_kg_m3=7850.0, bar_diameter_m
 SPECIMEN = dict(specimen_diameter_m=0.010, specimen_thickness_m=0.005)
 GAUGE_DISTANCE_M = 0.6
 
-# the baseline model that compare, diagnose and study measure the data against: the static
-# material of potentials/ZrB2-SiC.peri, rate-independent G_c (K_IC = 4.68 MPa m^0.5, Eq 3.12)
-BASELINE_MATERIAL = "ZrB2-SiC-static"
-BASELINE_GC = 43.80                  # J/m^2
+# the baseline model that compare, diagnose and study measure the data against
+# (BASELINE_MATERIAL, BASELINE_GC): the static material of potentials/ZrB2-SiC.peri,
+# rate-independent G_c (K_IC = 4.68 MPa m^0.5, Eq 3.12); the effects that extend it are the
+# registry of the effects package
 
 
 # bar-specimen contacts a run can use (fix shpb/bar contact; doc/fix_shpb_bar.rst): Hertz's
@@ -158,36 +159,6 @@ def reduce_run(workdir: Path, rate: float | None, into: Path | None = None,
         write_test(into, test)
     write_reduction(reduction, into)
     return reduction
-
-
-@dataclass(frozen=True)
-class Effect:
-    """A model extension that can be planted in a simulation (and that `diagnose` fits):
-    one principal parameter in `unit`, turned into a deck variable of brazil.include."""
-    name: str
-    unit: str
-    description: str
-    variable: str
-    to_deck: object            # (value, particle spacing) -> deck value
-    lower: float               # the parameter must exceed this
-
-
-EFFECTS = {e.name: e for e in (
-    Effect("rate_gc_linear", "J/m^2 per 1/s", "G_c = a rate + 43.80 J/m^2; parameter a",
-           "gc_a", lambda v, dx: v, -1e-300),
-    Effect("rate_gc_power", "-", "G_c = 43.80 (1 + (rate / 10 1/s)^n) J/m^2; parameter n",
-           "gc_n", lambda v, dx: v, 0.0),
-    Effect("specimen_modulus", "GPa", "the specimen's Young's modulus E", "youngs",
-           lambda v, dx: v * 1e9, 0.0),
-    Effect("contact_compliance", "GPa/mm",
-           "a compliant bar-specimen interface of normal stiffness k (stress per opening) in "
-           "series with the contact (fix shpb/bar contact hertz/interface; with the penalty "
-           "contact a force density k / dx per penetration)", "interface_k",
-           lambda v, dx: v * 1e12, 0.0),
-    Effect("bar_dispersion", "mm",
-           "Pochhammer-Chree dispersion in both bars, for an effective diameter d", "disp_d",
-           lambda v, dx: v * 1e-3, 0.0),
-)}
 
 
 def parse_effects(items) -> dict:

@@ -8,26 +8,26 @@ must give 'none'. Quick resolution. Each case is its own ctest entry
 import json
 import math
 import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 from lmprun import ENV, ROOT
 
+sys.path.insert(0, str(ROOT / "python"))
+from peri_shpb.effects import EFFECTS  # noqa: E402
+
 PEAK_AMPLITUDES = (250e6, 400e6)      # two strikes: two strain rates
 NOISE = 0.01
 TOLERANCE = 0.15
 RATE_LAWS = {"rate_gc_linear", "rate_gc_power"}
 
-# name: (seed, ranges the strength is drawn from, log-uniform over their union)
-CASES = {
-    "null": (11, None),
-    "rate_gc_linear": (12, [(10.0, 40.0)]),
-    "rate_gc_power": (13, [(0.6, 1.4)]),
-    "specimen_modulus": (14, [(300.0, 400.0), (650.0, 850.0)]),
-    "contact_compliance": (15, [(5.0, 20.0)]),
-    "bar_dispersion": (16, [(16.0, 30.0)]),
-}
+# name: (seed, ranges the strength is drawn from, log-uniform over their union); the
+# effects' from their entries in the registry (python/peri_shpb/effects), so that a new
+# effect gets its blind case with its file
+CASES = {"null": (11, None)} | {name: (e.blind_seed, list(e.blind_ranges))
+                                for name, e in EFFECTS.items()}
 
 
 def draw(rng, ranges):
