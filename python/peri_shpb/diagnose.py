@@ -431,8 +431,8 @@ class Simulator:
         peak = match.peak if match is not None else math.nan
         record = {"effects": effects, "features": [peak if math.isfinite(peak) else None]}
         if match is not None:
-            record["rate_match"] = {"simulated_rate_per_s": test.rate * math.exp(match.miss),
-                                    "simulated_peak_MPa": float(info["peak_stress_MPa"]),
+            record["rate_match"] = {"simulated_rate_per_s": match.run.rate,
+                                    "simulated_peak_MPa": match.run.peak,
                                     "sensitivity": match.sensitivity, "source": match.source}
         (where / "features.json").write_text(jsonio.dumps(record) + "\n")
         return np.array([peak])

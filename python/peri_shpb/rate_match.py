@@ -56,7 +56,8 @@ class RateMatch:
     peak: float
     sensitivity: float | None
     source: str
-    miss: float                    # ln(rate / target) of the run carried
+    run: RatePoint                 # the run carried
+    miss: float                    # ln(rate / target) of that run
 
 
 def points_of(runs: list[dict]) -> list[RatePoint]:
@@ -118,4 +119,4 @@ def carried(points: list[RatePoint], target: float, known: float | None = None,
                  (known, known_source) if known is not None else (None, "none"))
     d = miss(best, target)
     peak = best.peak if s is None else best.peak * math.exp(-s * d)
-    return RateMatch(peak, s, source, d)
+    return RateMatch(peak, s, source, best, d)

@@ -3,6 +3,7 @@ stop, the sensitivity of the peak to the rate from a model's runs, and the carri
 
 import json
 import math
+import types
 
 import numpy as np
 import pytest
@@ -214,5 +215,49 @@ def test_a_first_evaluation_of_an_effect_runs_the_middle_row_first(tmp_path):
         order.clear()
         sim.evaluate(rows, {"bar_dispersion": 30.0})
         assert [name for name, _ in order] == ["r0", "r1", "r2", "r3", "r4"]   # no leader
+    finally:
+        sim.pool.shutdown()
+
+
+def test_a_summary_row_reads_its_peak_at_the_row_rate(monkeypatch, tmp_path):
+    """Simulator.one on a summary row, simulate replaced: the runs of a model whose peak goes
+    as rate^0.5 and whose rate is 0.9 / (5 MPa s) of the pulse. The tuning stops 6% short
+    of the rate (its two runs measure s), features.json holds the carried peak, and a
+    second call reuses it."""
+    from peri_shpb import diagnose
+
+    model = law(0.5)
+    calls = []
+
+    def fake_simulate(rate, out, amplitude=None, accept=None, tolerance=None, **kwargs):
+        calls.append(amplitude)
+        history, amp = [], amplitude or 5e6 * rate
+        for pulse in (amp, amp * 1.12):
+            got = 0.9 * pulse / 5e6
+            history.append(types.SimpleNamespace(
+                amplitude_Pa=pulse, summary={"strain_rate_per_s": got,
+                                             "peak_stress_MPa": model(got).peak}))
+            if accept(history):
+                break
+        out.mkdir(parents=True)
+        best = history[-1]
+        (out / "summary.json").write_text(json.dumps({
+            "pulse_amplitude_Pa": best.amplitude_Pa, **best.summary,
+            "runs": [dict(amplitude_Pa=h.amplitude_Pa, **h.summary) for h in history]}))
+
+    monkeypatch.setattr(diagnose, "simulate", fake_simulate)
+    sim = Simulator(tmp_path, "quick", 1, 1, True)
+    try:
+        test = row(30.0)
+        first = sim.one(test, {})
+        # runs at 27.0 and 30.24 1/s: the second is within 3%, and carried along s = 0.5
+        assert first[0] == pytest.approx(model(30.0).peak, rel=1e-9)
+        record = json.loads((sim.directory(test, {}) / "features.json").read_text())
+        assert record["rate_match"]["sensitivity"] == pytest.approx(0.5)
+        assert record["rate_match"]["source"] == "this evaluation's runs"
+        assert record["rate_match"]["simulated_rate_per_s"] == pytest.approx(30.24)
+        assert sim.lammps_runs == 2
+        again = sim.one(test, {})
+        assert again[0] == first[0] and sim.reused == 1 and len(calls) == 1
     finally:
         sim.pool.shutdown()
