@@ -42,7 +42,7 @@ from .errors import PeriShpbError, ReductionError
 from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
 from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, fit_extension, minimise,
-                        misfit, relative_scatter_about_line, select_cause)
+                        misfit, out_of_reach, relative_scatter_about_line, select_cause)
 from .simulate import (BASELINE_GC, BASELINE_MATERIAL, DEFAULT_CONTACT, DEFAULT_HORIZON_M,
                        EFFECTS, discretisation_tag, discretisation_variables, simulate,
                        simulate_measured, spacing)
@@ -514,6 +514,7 @@ def search(candidate: Candidate, tests: list, baseline: np.ndarray, measured, si
             return list(pool.map(evaluate, us))
 
     base_total = float(np.sum(chi2_baseline))
+    dof = int(np.isfinite(measured).sum()) - 1
 
     def give_up(totals):
         best = min(totals, key=totals.get)
@@ -524,13 +525,13 @@ def search(candidate: Candidate, tests: list, baseline: np.ndarray, measured, si
         if end is not None and best == end and totals[best] > base_total:
             return (f"every evaluation is worse than the baseline and the misfit falls towards "
                     f"the baseline's end of the range ({candidate.baseline})")
-        return None
+        return out_of_reach(totals, base_total, dof, max_evaluations - len(totals))
 
     _, stopped = minimise(evaluate_many, u0, candidate.step, candidate.u_bounds,
                           max_evaluations, tolerance=0.02, give_up=give_up)
     us = sorted(evaluated)
     fit = fit_extension(candidate.name, us, [evaluated[u] for u in us], measured, sigma,
-                        chi2_baseline, dof=int(np.isfinite(measured).sum()) - 1)
+                        chi2_baseline, dof=dof)
     fit.stopped = stopped
     return fit, evaluated
 

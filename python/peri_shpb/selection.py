@@ -113,6 +113,32 @@ def minimise(evaluate_many, u0: float, step: float, bounds: tuple, max_evaluatio
     return totals, f"{max_evaluations} evaluations"
 
 
+def out_of_reach(totals: dict, chi2_baseline: float, dof: int, evaluations_left: int):
+    """Why a search cannot make its extension significant with the evaluations it has left,
+    or None. Its misfit is projected generously: when bracketed, to the vertex of the
+    parabola through the best point and its neighbours; otherwise the last improvement,
+    doubled at every evaluation left, is taken off the best point. If even that leaves a
+    scaled drop (the significance test's, chi2 / dof as the scale) below half of
+    SIGNIFICANT_DELTA_CHI2, the search cannot compete and may stop."""
+    us = np.array(sorted(totals))
+    cs = np.array([totals[u] for u in us])
+    best = int(np.argmin(cs))
+    if 0 < best < len(us) - 1:
+        vertex = parabola_vertex(us[best - 1:best + 2], cs[best - 1:best + 2])
+        projected = min(cs[best], vertex[1]) if vertex is not None else cs[best]
+    else:
+        neighbour = cs[1] if best == 0 else cs[-2]
+        improvement = max(neighbour - cs[best], 0.0)
+        projected = cs[best] - improvement * sum(2.0 ** k for k in range(1, evaluations_left + 1))
+    projected = max(float(projected), 0.0)
+    scaled_drop = (chi2_baseline - projected) / max(1.0, projected / max(dof, 1))
+    if scaled_drop < SIGNIFICANT_DELTA_CHI2 / 2:
+        return (f"not significant within reach: even a projected misfit of {projected:.1f} "
+                f"would drop the baseline's {chi2_baseline:.1f} by {scaled_drop:.1f} scaled, "
+                f"under half of {SIGNIFICANT_DELTA_CHI2}")
+    return None
+
+
 def interpolate_features(us: np.ndarray, features: np.ndarray, u: float) -> np.ndarray:
     """Features at u, linear between the evaluations (rows of `features` at sorted `us`),
     constant beyond them."""

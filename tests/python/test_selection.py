@@ -164,3 +164,25 @@ def test_a_waveform_run_covers_the_feature_window_and_no_more():
     # dispersed gauge records lose their end to the FFT continuation: the long tail stays
     long = run_window(27e-6, {"bar_dispersion": 19.0})
     assert long == {"tmax": pytest.approx(32e-6), "tpost": pytest.approx(27e-6)}
+
+
+def test_a_search_out_of_reach_of_significance_may_stop():
+    from peri_shpb.selection import SIGNIFICANT_DELTA_CHI2, out_of_reach
+    # Table 2's dispersion: 929-947 against a baseline of 988 over 8 features (7 degrees of
+    # freedom): a drop of 59 scaled by 929 / 7 is 0.4, and two more evaluations improving
+    # as fast as the last (15, then doubled) leave it under half the threshold
+    reason = out_of_reach({-0.4: 947.5, 0.0: 944.7, 0.4: 929.1}, 988.4, 7, 2)
+    assert reason and "not significant within reach" in reason
+    # the linear rate law at 23-28: a scaled drop of about 300
+    assert out_of_reach({0.0: 28.2, 0.3: 22.8, 0.6: 25.0}, 988.4, 7, 2) is None
+    # bracketed: the parabola's vertex decides
+    far = {-0.1: 900.0, 0.0: 899.0, 0.1: 900.0}
+    assert out_of_reach(far, 988.4, 7, 2) is not None
+    # a steep walk that has not bracketed yet keeps going: 500 -> 300 could reach far lower
+    assert out_of_reach({0.0: 700.0, 0.3: 500.0, 0.6: 300.0}, 988.4, 7, 2) is None
+    # fitted to its noise (scale 1): the raw drop decides, and a search below the threshold
+    # but above half of it goes on
+    baseline = 30.0
+    assert out_of_reach({0.0: 28.0, 0.3: 27.5, 0.6: 27.0}, baseline, 40, 0) is not None
+    assert out_of_reach({0.0: 24.0, 0.3: 23.0, 0.6: 22.0}, baseline, 40, 0) is None
+    assert baseline - 22.0 < SIGNIFICANT_DELTA_CHI2
