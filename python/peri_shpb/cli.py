@@ -434,6 +434,11 @@ def add_diagnose_command(subparsers):
                         metavar="LIST", help="comma-separated extensions to try (default all)")
     parser.add_argument("--max-evaluations", type=int, default=5, metavar="N",
                         help="simulations of the test set per extension (default 5, >= 3)")
+    parser.add_argument("--thorough", action="store_true",
+                        help="the long search: every summary row's pulse tuned to its rate "
+                             "within 3%% and its peak taken as it is, and no search stopped "
+                             "for being out of reach of significance (about 2-3 times the "
+                             "runs)")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     parser.add_argument("--jobs", type=int, help="runs at a time (default: cores / ranks)")
     parser.set_defaults(handler=run_diagnose)
@@ -444,7 +449,8 @@ def run_diagnose(args) -> int:
 
     report = diagnose(args.data, args.out, resolution=args.resolution, nranks=args.np,
                       jobs=args.jobs, effects=args.effects,
-                      max_evaluations=args.max_evaluations, **discretisation_arguments(args))
+                      max_evaluations=args.max_evaluations, thorough=args.thorough,
+                      **discretisation_arguments(args))
     print(f"cause: {report['cause']}; {args.out / 'report.md'}")
     return 0
 

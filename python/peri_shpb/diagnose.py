@@ -259,8 +259,13 @@ class Simulator:
     """Runs (and caches in DIR/runs) the simulation of a test for a set of effects."""
 
     def __init__(self, out: Path, resolution: str, nranks: int, jobs: int, quiet: bool,
-                 horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT):
-        self.root = out / "runs" / discretisation_tag(resolution, horizon, contact)
+                 horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT,
+                 thorough: bool = False):
+        # thorough: a summary row's run is tuned to RATE_TOLERANCE and its peak taken as it
+        # is (the long search); its runs live apart, since their features differ
+        self.thorough = thorough
+        self.root = out / "runs" / (discretisation_tag(resolution, horizon, contact)
+                                    + ("-thorough" if thorough else ""))
         self.resolution, self.nranks, self.quiet = resolution, nranks, quiet
         self.discretisation = dict(horizon=horizon, contact=contact)
         self.pool = ThreadPoolExecutor(max_workers=jobs)
@@ -415,8 +420,9 @@ class Simulator:
         try:
             simulate(test.rate, where, resolution=self.resolution, nranks=self.nranks,
                      material=BASELINE_MATERIAL, effects=effects, amplitude=amplitude,
-                     tolerance=rate_match.RATE_ACCEPT, accept=accept, max_runs=5, quiet=True,
-                     **self.discretisation)
+                     tolerance=rate_match.RATE_TOLERANCE if self.thorough else
+                     rate_match.RATE_ACCEPT, accept=None if self.thorough else accept,
+                     max_runs=5, quiet=True, **self.discretisation)
         except PeriShpbError:
             # the closest run stands, with its rate noted in summary.json; without one no run
             # finished (a LAMMPS error): that error is the answer
@@ -426,8 +432,9 @@ class Simulator:
         self.remember_pulse(test, effects, where)
         with self.lock:
             self.lammps_runs += len(info["runs"])
-        match = rate_match.carried(rate_match.points_of(info["runs"]), test.rate, known,
-                                   known_source)
+        points = rate_match.points_of(info["runs"])
+        match = (rate_match.uncorrected(points, test.rate) if self.thorough else
+                 rate_match.carried(points, test.rate, known, known_source))
         peak = match.peak if match is not None else math.nan
         record = {"effects": effects, "features": [peak if math.isfinite(peak) else None]}
         if match is not None:
@@ -494,7 +501,7 @@ def safe_start(candidate: Candidate, value: float) -> float:
 
 def search(candidate: Candidate, tests: list, baseline: np.ndarray, measured, sigma,
            chi2_baseline: np.ndarray, simulator: Simulator, max_evaluations: int,
-           report) -> tuple[ExtensionFit, dict]:
+           report, stop_out_of_reach: bool = True) -> tuple[ExtensionFit, dict]:
     u0 = candidate.to_u(safe_start(candidate, start_value(candidate.name, tests, baseline)))
     evaluated = {}                 # u -> features [test, feature]
     lock = threading.Lock()
@@ -525,6 +532,8 @@ def search(candidate: Candidate, tests: list, baseline: np.ndarray, measured, si
         if end is not None and best == end and totals[best] > base_total:
             return (f"every evaluation is worse than the baseline and the misfit falls towards "
                     f"the baseline's end of the range ({candidate.baseline})")
+        if not stop_out_of_reach:
+            return None
         return out_of_reach(totals, base_total, dof, max_evaluations - len(totals))
 
     _, stopped = minimise(evaluate_many, u0, candidate.step, candidate.u_bounds,
@@ -630,7 +639,7 @@ class SearchesLeft:
 def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              jobs: int | None = None, effects: list | None = None, max_evaluations: int = 5,
              quiet: bool = False, seed: int = 0, horizon: float | None = DEFAULT_HORIZON_M,
-             contact: str = DEFAULT_CONTACT) -> dict:
+             contact: str = DEFAULT_CONTACT, thorough: bool = False) -> dict:
     discretisation_variables(spacing(resolution), horizon, contact)
     names = list(effects or CANDIDATES)
     unknown = [n for n in names if n not in CANDIDATES]
@@ -672,7 +681,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     out = Path(out)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     jobs = jobs or max(1, (os.cpu_count() or 1) // nranks)
-    simulator = Simulator(out, resolution, nranks, jobs, quiet, horizon, contact)
+    simulator = Simulator(out, resolution, nranks, jobs, quiet, horizon, contact, thorough)
 
     say(f"diagnose: {len(tests)} tests ({sum(t.kind == 'waveforms' for t in tests)} with "
         f"waveforms) at resolution {resolution}; {len(names)} extensions; output in {out}")
@@ -695,7 +704,8 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     fits, evaluations = {}, {}
     with ThreadPoolExecutor(max_workers=len(names)) as pool:
         futures = {n: pool.submit(search, CANDIDATES[n], tests, baseline, measured, sigma,
-                                  chi2_base, simulator, max_evaluations, report) for n in names}
+                                  chi2_base, simulator, max_evaluations, report,
+                                  stop_out_of_reach=not thorough) for n in names}
         for n, f in futures.items():
             f.add_done_callback(lambda _, n=n: left.finished(n))
         for n, f in futures.items():
@@ -705,6 +715,11 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     result = build_report(tests, baseline, chi2_base, fits, evaluations, cause,
                           reason, resolution, noise_note, error_before)
     result["wall_s"] = time.time() - t0
+    result["search"] = ({"thorough": True, "rate_tolerance": rate_match.RATE_TOLERANCE}
+                        if thorough else
+                        {"thorough": False, "rate_tolerance": rate_match.RATE_TOLERANCE,
+                         "rate_accept_with_measured_sensitivity": rate_match.RATE_ACCEPT,
+                         "stops_out_of_reach": True})
     result["runs"] = {"made": simulator.made, "reused": simulator.reused,
                       "lammps_runs": simulator.lammps_runs}
     (out / "report.json").write_text(jsonio.dumps(result, indent=2) + "\n")

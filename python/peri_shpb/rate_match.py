@@ -120,3 +120,10 @@ def carried(points: list[RatePoint], target: float, known: float | None = None,
     d = miss(best, target)
     peak = best.peak if s is None else best.peak * math.exp(-s * d)
     return RateMatch(peak, s, source, best, d)
+
+
+def uncorrected(points: list[RatePoint], target: float) -> RateMatch | None:
+    """The closest plausible run's peak as it is (diagnose --thorough)."""
+    best = closest(points, target)
+    return None if best is None else RateMatch(best.peak, None, "none", best,
+                                               miss(best, target))

@@ -261,3 +261,30 @@ def test_a_summary_row_reads_its_peak_at_the_row_rate(monkeypatch, tmp_path):
         assert again[0] == first[0] and sim.reused == 1 and len(calls) == 1
     finally:
         sim.pool.shutdown()
+
+
+def test_the_thorough_search_takes_the_tuned_peak_as_it_is(monkeypatch, tmp_path):
+    from peri_shpb import diagnose
+
+    model = law(0.5)
+
+    def fake_simulate(rate, out, amplitude=None, accept=None, tolerance=None, **kwargs):
+        assert accept is None and tolerance == rm.RATE_TOLERANCE
+        out.mkdir(parents=True)
+        got = 30.6                                  # 2% off: within the tolerance
+        (out / "summary.json").write_text(json.dumps({
+            "pulse_amplitude_Pa": 1.5e8, "strain_rate_per_s": got,
+            "peak_stress_MPa": model(got).peak,
+            "runs": [{"amplitude_Pa": 1.2e8, "strain_rate_per_s": 25.0,
+                      "peak_stress_MPa": model(25.0).peak},
+                     {"amplitude_Pa": 1.5e8, "strain_rate_per_s": got,
+                      "peak_stress_MPa": model(got).peak}]}))
+
+    monkeypatch.setattr(diagnose, "simulate", fake_simulate)
+    sim = Simulator(tmp_path, "quick", 1, 1, True, thorough=True)
+    try:
+        peak = sim.one(row(30.0), {})[0]
+        assert peak == model(30.6).peak                 # not carried to 30 1/s
+        assert sim.directory(row(30.0), {}).parts[-3].endswith("-thorough")
+    finally:
+        sim.pool.shutdown()
