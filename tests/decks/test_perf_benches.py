@@ -118,3 +118,20 @@ def test_boundary_quick_form(tmp_path):
     assert rows["shrink-wrapped"][1] == 0 and rows["fixed, padded"][1] > 0
     assert rows["fixed, padded"][0] < rows["shrink-wrapped"][0]
     assert "peak difference +0.0000%" in out
+
+
+def test_diagnose_cost_quick_form():
+    """Two rows of Table 2, the linear rate law, three evaluations: the fast and the thorough
+    search name the same cause with parameters within 10% (issue 15's criterion), and both
+    account for their runs."""
+    out = bench("bench_diagnose_cost.py", "--rates", "13.48,53.61", "--effects",
+                "rate_gc_linear", "--max-evaluations", "3", timeout=1500)
+    runs = {m.group(1): (int(m.group(2)), int(m.group(3))) for m in re.finditer(
+        r"^(fast|thorough)\s*:.*?(\d+) row simulations, (\d+) LAMMPS runs", out, re.M)}
+    assert set(runs) == {"fast", "thorough"}, out
+    for rows, lammps in runs.values():
+        assert rows >= 2 * 3 and lammps >= rows, out     # the baseline and 2+ evaluations
+    assert "same cause: yes" in out, out
+    difference = float(re.search(r"rate_gc_linear\s+fast .* difference\s+([-+0-9.]+)%",
+                                 out).group(1))
+    assert abs(difference) <= 10.0, out
