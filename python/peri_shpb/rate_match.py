@@ -27,9 +27,10 @@ import numpy as np
 
 # the tuning tolerance of a run whose peak is taken uncorrected
 RATE_TOLERANCE = 0.03
-# the largest rate miss a carried peak may bridge: with s uncertain by 0.17 (two runs 5%
-# apart, each peak scattered by 0.6%) the carried peak is uncertain by 1% at a 6% miss,
-# the simulation's own floor of sigma (diagnose.MODEL_FLOOR)
+# the largest rate miss a carried peak may bridge: the runs of one model scatter by 1.44% in
+# the peak (doc/peri_shpb_diagnose.rst), so s from two runs 5% apart is uncertain by 0.41
+# and a peak carried across 6% by 2.4% at worst, against Table 2's 7.6% noise (and a peak
+# taken as it is 3% off its rate is off by up to 2.7%)
 RATE_ACCEPT = 0.06
 # the spread in ln(rate) two runs need for their slope to measure s
 MIN_SPREAD = 0.05
