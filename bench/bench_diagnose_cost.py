@@ -11,7 +11,7 @@ the cause and every fitted parameter, then the ratios and the parameters' differ
 Usage:
   bench/bench_diagnose_cost.py [--out DIR] [--rates LIST] [--effects LIST]
                                [--max-evaluations N] [--resolution R]
-  (the whole Table 2, all five effects: about 15 + 55 minutes on 2 cores; the quick form
+  (the whole Table 2, all five effects: about 35 + 42 minutes on 2 cores; the quick form
   --rates 13.48,53.61 --effects rate_gc_linear --max-evaluations 3: a few minutes)
 """
 
