@@ -37,7 +37,6 @@ from . import jsonio, rate_match
 from .compare import max_rms_percent
 from .data import check_summary_rates, load_test, test_set_contents
 from .effects import Discrepancy, Search
-from .effects.bar_dispersion import DECK_BAR_DIAMETER_MM  # noqa: F401 (the dispersion start)
 from .errors import PeriShpbError, ReductionError
 from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
@@ -71,7 +70,6 @@ WAVE_KEYS = tuple(f"{w}_{k}" for w in ("reflected", "transmitted") for k in rang
 
 # how diagnose searches each effect (bounds, step, what the baseline is in its parameter):
 # the registry's, one entry per effect (effects/)
-Candidate = Search
 CANDIDATES = {name: effect.search for name, effect in EFFECTS.items()}
 
 
@@ -283,13 +281,20 @@ class Simulator:
         return self.root / test.name / tag
 
     def remember_pulse(self, test: MeasuredTest, effects: dict, where: Path):
-        """Note the pulse a summary row's evaluation was tuned to, and the sensitivity of
-        its peak to the rate when its runs measure one (from its summary.json)."""
+        """remember() what a finished evaluation of a summary row left in summary.json."""
         try:
             info = json.loads((where / "summary.json").read_text())
+        except (OSError, ValueError):
+            return
+        self.remember(test, effects, info)
+
+    def remember(self, test: MeasuredTest, effects: dict, info: dict):
+        """Note the pulse a summary row's evaluation was tuned to, and the sensitivity of
+        its peak to the rate when its runs measure one (`info`: its summary.json)."""
+        try:
             amp, got = float(info["pulse_amplitude_Pa"]), float(info["strain_rate_per_s"])
             runs = rate_match.points_of(info.get("runs", []))
-        except (OSError, KeyError, TypeError, ValueError, AttributeError):
+        except (KeyError, TypeError, ValueError, AttributeError):
             return
         s = rate_match.sensitivity(runs, test.rate)
         with self.lock:
@@ -413,9 +418,8 @@ class Simulator:
         known, known_source = self.known_sensitivity(test, effects)
 
         def accept(history):
-            return rate_match.accepted([rate_match.RatePoint(
-                r.summary["strain_rate_per_s"], r.summary["peak_stress_MPa"]) for r in history],
-                test.rate, known)
+            return rate_match.accepted(rate_match.points_of([r.summary for r in history]),
+                                       test.rate, known)
 
         try:
             simulate(test.rate, where, resolution=self.resolution, nranks=self.nranks,
@@ -429,7 +433,7 @@ class Simulator:
             if not (where / "summary.json").exists():
                 raise
         info = json.loads((where / "summary.json").read_text())
-        self.remember_pulse(test, effects, where)
+        self.remember(test, effects, info)
         with self.lock:
             self.lammps_runs += len(info["runs"])
         points = rate_match.points_of(info["runs"])
@@ -490,7 +494,7 @@ def start_value(name: str, tests: list, baseline: np.ndarray) -> float:
     return float(EFFECTS[name].start(Discrepancy(tests, baseline)))
 
 
-def safe_start(candidate: Candidate, value: float) -> float:
+def safe_start(candidate: Search, value: float) -> float:
     """A start inside the bounds: a guess from noisy features can be negative or NaN (a
     weak disc's apparent modulus rests on a few samples); then the middle of the range."""
     lo, hi = candidate.bounds
@@ -499,7 +503,7 @@ def safe_start(candidate: Candidate, value: float) -> float:
     return float(np.clip(value, lo, hi))
 
 
-def search(candidate: Candidate, tests: list, baseline: np.ndarray, measured, sigma,
+def search(candidate: Search, tests: list, baseline: np.ndarray, measured, sigma,
            chi2_baseline: np.ndarray, simulator: Simulator, max_evaluations: int,
            report, stop_out_of_reach: bool = True) -> tuple[ExtensionFit, dict]:
     u0 = candidate.to_u(safe_start(candidate, start_value(candidate.name, tests, baseline)))
@@ -729,7 +733,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     return result
 
 
-def parameter_entry(candidate: Candidate, fit: ExtensionFit) -> dict:
+def parameter_entry(candidate: Search, fit: ExtensionFit) -> dict:
     value = candidate.to_value(fit.u_fit)
 
     def in_units(sigma_u):       # a log coordinate's sigma is relative

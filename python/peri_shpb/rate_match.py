@@ -34,9 +34,14 @@ RATE_TOLERANCE = 0.03
 RATE_ACCEPT = 0.06
 # the spread in ln(rate) two runs need for their slope to measure s
 MIN_SPREAD = 0.05
-# a rate further than this factor from the target (a cracked gauge reads 1 000 1/s) says
-# nothing of the slope (as simulate.OUTLIER)
+# a rate further than this factor from the target (a cracked specimen gauge reads 1 000 1/s
+# and more) says nothing of the slope of the peak, nor of the rate against the pulse
+# (simulate.next_amplitude)
 OUTLIER = 10.0
+
+
+def plausible_rate(rate: float, target: float) -> bool:
+    return math.isfinite(rate) and rate > 0 and 1 / OUTLIER <= rate / target <= OUTLIER
 
 
 @dataclass(frozen=True)
@@ -46,8 +51,7 @@ class RatePoint:
     peak: float
 
     def plausible(self, target: float) -> bool:
-        return (math.isfinite(self.rate) and math.isfinite(self.peak) and self.rate > 0
-                and self.peak > 0 and 1 / OUTLIER <= self.rate / target <= OUTLIER)
+        return plausible_rate(self.rate, target) and math.isfinite(self.peak) and self.peak > 0
 
 
 @dataclass(frozen=True)

@@ -20,10 +20,11 @@ import numpy as np
 
 from . import jsonio
 from .data import ShpbTest, TestSetup, load_test, write_test
-from .effects import BASELINE_GC, BASELINE_MATERIAL, EFFECTS, Effect  # noqa: F401 (re-exported)
+from .effects import BASELINE_GC, BASELINE_MATERIAL, EFFECTS  # noqa: F401 (re-exported)
 from .rundir import load_run, read_bar_record
 from .errors import PeriShpbError
 from .lammps import run_deck
+from .rate_match import plausible_rate
 from .reduce import ReductionOptions, reduce_test, summary_dict, write_reduction
 from .resources import examples_dir
 
@@ -230,11 +231,9 @@ def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: in
     return RunResult(amplitude, workdir, summary_dict(reduction), particles, bonds, wall)
 
 
-# the pulse changes by at most this factor per tuning run; a strain rate further than
-# OUTLIER from the target (a cracked specimen gauge reads 1 000 1/s and more) says nothing of
-# the slope of the rate against the pulse
+# the pulse changes by at most this factor per tuning run; a strain rate far from the target
+# (rate_match.plausible_rate) says nothing of the slope of the rate against the pulse
 STEP_LIMIT = 2.0
-OUTLIER = 10.0
 
 
 def next_amplitude(history: list[RunResult], target: float) -> float:
@@ -247,12 +246,9 @@ def next_amplitude(history: list[RunResult], target: float) -> float:
     if not (rate > 0 and math.isfinite(rate)):
         return last.amplitude_Pa * STEP_LIMIT
 
-    def plausible(r):
-        return r > 0 and math.isfinite(r) and 1 / OUTLIER <= r / target <= OUTLIER
-
     slope = 1.0
-    if len(history) > 1 and plausible(rate) and plausible(
-            history[-2].summary["strain_rate_per_s"]):
+    if len(history) > 1 and plausible_rate(rate, target) and plausible_rate(
+            history[-2].summary["strain_rate_per_s"], target):
         prev = history[-2]
         d_amp = math.log(last.amplitude_Pa / prev.amplitude_Pa)
         d_rate = math.log(rate / prev.summary["strain_rate_per_s"])
@@ -276,8 +272,8 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
              fail_drop: float = 0.2, accept=None) -> RunResult:
     """Run the test at `rate`, adjusting the pulse amplitude until the specimen gauge's strain
     rate is within `tolerance` of it (or, given `accept`, until accept(runs so far) is true;
-    a run beyond `tolerance` is still an error); `out` ends up holding the final run in the measured-data
-    format plus summary.json, the deck, the log and damage dumps. `effects` ({name: value},
+    a run beyond `tolerance` is still an error); `out` ends up holding the final run in the
+    measured-data format plus summary.json, the deck, the log and damage dumps. `effects` ({name: value},
     see EFFECTS) plant model extensions; the law of an rate_gc_* effect replaces the
     material's. `horizon` (m; None: 3 spacings) and `contact` (CONTACTS) complete the
     discretisation. A run ends once the splitting stress has fallen below `fail_drop` of its

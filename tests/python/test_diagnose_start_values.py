@@ -4,8 +4,8 @@ without one is an error instead of the bar diameter it used to fall back to."""
 import numpy as np
 import pytest
 
-from peri_shpb.diagnose import (CANDIDATES, DECK_BAR_DIAMETER_MM, MeasuredTest, safe_start,
-                                start_value)
+from peri_shpb.diagnose import CANDIDATES, MeasuredTest, safe_start, start_value
+from peri_shpb.effects.bar_dispersion import DECK_BAR_DIAMETER_MM
 from peri_shpb.errors import PeriShpbError
 
 

@@ -14,8 +14,8 @@ def start(d):
 EFFECT = Effect(
     name="bar_dispersion",
     unit="mm",
-    description=("Pochhammer-Chree dispersion in both bars, for an effective diameter d"),
-    parameter=("effective diameter d of the Pochhammer-Chree dispersion of both bars (mm)"),
+    description="Pochhammer-Chree dispersion in both bars, for an effective diameter d",
+    parameter="effective diameter d of the Pochhammer-Chree dispersion of both bars (mm)",
     symbol="d",
     variable="disp_d",  # brazil.include's variable
     to_deck=lambda v, dx: v * 1e-3,

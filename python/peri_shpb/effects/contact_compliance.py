@@ -24,7 +24,7 @@ EFFECT = Effect(
     description=("a compliant bar-specimen interface of normal stiffness k (stress per "
                  "opening) in series with the contact (fix shpb/bar contact hertz/interface; "
                  "with the penalty contact a force density k / dx per penetration)"),
-    parameter=("normal stiffness k of a bar-specimen interface, stress per opening (GPa/mm)"),
+    parameter="normal stiffness k of a bar-specimen interface, stress per opening (GPa/mm)",
     symbol="k",
     variable="interface_k",  # brazil.include's variable
     to_deck=lambda v, dx: v * 1e12,

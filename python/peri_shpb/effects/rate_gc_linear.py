@@ -16,8 +16,8 @@ def start(d):
 EFFECT = Effect(
     name="rate_gc_linear",
     unit="J/m^2 per 1/s",
-    description=("G_c = a rate + 43.80 J/m^2; parameter a"),
-    parameter=("G_c = a rate + 43.80 J/m^2; a (J/m^2 per 1/s)"),
+    description="G_c = a rate + 43.80 J/m^2; parameter a",
+    parameter="G_c = a rate + 43.80 J/m^2; a (J/m^2 per 1/s)",
     symbol="a",
     variable="gc_a",  # brazil.include's variable
     to_deck=lambda v, dx: v,

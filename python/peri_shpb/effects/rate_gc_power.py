@@ -18,8 +18,8 @@ def start(d):
 EFFECT = Effect(
     name="rate_gc_power",
     unit="-",
-    description=("G_c = 43.80 (1 + (rate / 10 1/s)^n) J/m^2; parameter n"),
-    parameter=("G_c = 43.80 (1 + (rate/10 1/s)^n) J/m^2; n (-)"),
+    description="G_c = 43.80 (1 + (rate / 10 1/s)^n) J/m^2; parameter n",
+    parameter="G_c = 43.80 (1 + (rate/10 1/s)^n) J/m^2; n (-)",
     symbol="n",
     variable="gc_n",  # brazil.include's variable
     to_deck=lambda v, dx: v,
