@@ -4,7 +4,7 @@ resolution of bin/peri-shpb simulate (a name, quick default fine paper, or a spa
 on 1 and 2 ranks; with --baseline BUILD, another build of the plugin runs the same decks
 alternately, so that the ratio is measured side by side.
 
-Usage: bench/bench_resolution.py [--resolution 4e-4 paper] [--horizon H|3dx]
+Usage: bench/bench_resolution.py [--resolution 4e-4 1.5e-4] [--horizon H|3dx]
                                  [--contact penalty|hertz] [--steps N] [--baseline BUILD]
 The defaults are the configuration of doc/performance.rst's figures: dx = 0.4 mm and 0.15 mm,
 horizon 3 dx, penalty contact (the study's model before the objective specimen).
@@ -39,7 +39,7 @@ def timing(log):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--resolution", nargs="+", default=["4e-4", "paper"])
+    ap.add_argument("--resolution", nargs="+", default=["4e-4", "1.5e-4"])
     ap.add_argument("--horizon", type=parse_horizon, default=None, help="m, or 3dx (default)")
     ap.add_argument("--contact", default="penalty")
     ap.add_argument("--steps", type=int, default=1000, help="steps from the start of the test")

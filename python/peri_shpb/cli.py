@@ -236,13 +236,14 @@ def add_resolution_option(parser, default: str):
 
     parser.add_argument("--resolution", type=resolution_type, default=default,
                         help="particle spacing: " + ", ".join(
-                            f"{k} {v * 1e3:g} mm" for k, v in RESOLUTIONS.items())
+                            f"{k} {v * 1e3:.4g} mm" for k, v in RESOLUTIONS.items())
                         + f", or a spacing in m (default: {default})")
 
 
 def add_discretisation_options(parser):
     """--horizon and --contact: the rest of the discretisation besides the spacing."""
-    from .simulate import CONTACTS, DEFAULT_CONTACT, DEFAULT_HORIZON_M, parse_horizon
+    from .simulate import (CONFIGURATIONS, CONTACTS, DEFAULT_CONTACT, DEFAULT_HORIZON_M,
+                           RESOLUTION_HORIZON, parse_horizon)
 
     def horizon_type(text):
         try:
@@ -250,10 +251,13 @@ def add_discretisation_options(parser):
         except PeriShpbError as e:
             raise argparse.ArgumentTypeError(str(e)) from None
 
-    parser.add_argument("--horizon", type=horizon_type, default=DEFAULT_HORIZON_M, metavar="H",
+    own = ", ".join(f"{name} {c['horizon'] * 1e3:.3g} mm" for name, c in CONFIGURATIONS.items())
+    parser.add_argument("--horizon", type=horizon_type, default=RESOLUTION_HORIZON, metavar="H",
                         help="peridynamic horizon in m, held fixed whatever the resolution, or "
                              "3dx for 3 particle spacings, the original model's horizon that "
-                             f"moves with the grid (default: {DEFAULT_HORIZON_M:g})")
+                             f"moves with the grid (default: {DEFAULT_HORIZON_M:g}; the "
+                             f"resolutions that are the paper's configuration have their own: "
+                             f"{own})")
     parser.add_argument("--contact", choices=list(CONTACTS), default=DEFAULT_CONTACT,
                         help="bar-specimen contact: hertz (Hertz's line contact on the disc's "
                              "true surface; doc/fix_shpb_bar.rst) or penalty (on particle "

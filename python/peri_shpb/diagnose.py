@@ -42,9 +42,9 @@ from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
 from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, fit_extension, minimise,
                         misfit, out_of_reach, relative_scatter_about_line, select_cause)
-from .simulate import (BASELINE_GC, BASELINE_MATERIAL, DEFAULT_CONTACT, DEFAULT_HORIZON_M,
-                       EFFECTS, discretisation_tag, discretisation_variables, simulate,
-                       simulate_measured, spacing)
+from .simulate import (BASELINE_GC, BASELINE_MATERIAL, DEFAULT_CONTACT, EFFECTS,
+                       RESOLUTION_HORIZON, discretisation_tag, discretisation_variables,
+                       resolve_horizon, simulate, simulate_measured, spacing)
 
 # every record, measured or simulated, is reduced with the same low-pass filter
 SMOOTHING_S = 1e-6
@@ -257,11 +257,12 @@ class Simulator:
     """Runs (and caches in DIR/runs) the simulation of a test for a set of effects."""
 
     def __init__(self, out: Path, resolution: str, nranks: int, jobs: int, quiet: bool,
-                 horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT,
-                 thorough: bool = False):
+                 horizon: float | None | str = RESOLUTION_HORIZON,
+                 contact: str = DEFAULT_CONTACT, thorough: bool = False):
         # thorough: a summary row's run is tuned to RATE_TOLERANCE and its peak taken as it
         # is (the long search); its runs live apart, since their features differ
         self.thorough = thorough
+        horizon = resolve_horizon(resolution, horizon)
         self.root = out / "runs" / (discretisation_tag(resolution, horizon, contact)
                                     + ("-thorough" if thorough else ""))
         self.resolution, self.nranks, self.quiet = resolution, nranks, quiet
@@ -642,8 +643,10 @@ class SearchesLeft:
 
 def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              jobs: int | None = None, effects: list | None = None, max_evaluations: int = 5,
-             quiet: bool = False, seed: int = 0, horizon: float | None = DEFAULT_HORIZON_M,
+             quiet: bool = False, seed: int = 0,
+             horizon: float | None | str = RESOLUTION_HORIZON,
              contact: str = DEFAULT_CONTACT, thorough: bool = False) -> dict:
+    horizon = resolve_horizon(resolution, horizon)
     discretisation_variables(spacing(resolution), horizon, contact)
     names = list(effects or CANDIDATES)
     unknown = [n for n in names if n not in CANDIDATES]

@@ -56,7 +56,7 @@ def plant(destination: Path, rate: float, effects: dict, noise: float = 0.01, se
             # gauge then measures, as diagnose will read it (two passes are within 1%)
             law_rate = rate
             for attempt in range(3):
-                result = run_once(amplitude, spacing(resolution), law_rate,
+                result = run_once(amplitude, resolution, law_rate,
                                   work / f"run{attempt}", nranks, duration, tmax, material, True,
                                   effects)
                 measured = result.summary["strain_rate_per_s"]

@@ -49,13 +49,47 @@ def __getattr__(name):
 
 # particle spacing (m) of the disc, shared with `study`. At the default horizon of 1.2 mm they
 # are m = 3, 4 and 5 spacings to the horizon (quick, default, fine; 6 357, 14 909 and 28 581
-# particles); paper is the paper's element count (119 170 particles, it used 120 000). The
-# study's calibrated G_c is converged in the grid from m = 4 on, at whole m (doc/study.rst).
-RESOLUTIONS = {"quick": 4e-4, "default": 3e-4, "fine": 2.4e-4, "paper": 1.5e-4}
+# particles). The study's calibrated G_c is converged in the grid from m = 4 on, at whole m
+# (doc/study.rst). paper and paper-fine are whole configurations (CONFIGURATIONS).
+SPECIMEN_VOLUME_M3 = math.pi * 0.005 ** 2 * 0.005
+# The paper's discretisation (its section 3.2): 120 000 elements over the disc, a horizon of
+# 1.01 element diagonals (0.260 mm; m = 1.75 spacings)
+PAPER_ELEMENTS = 120000
+PAPER_SPACING_M = (SPECIMEN_VOLUME_M3 / PAPER_ELEMENTS) ** (1 / 3)
+PAPER_HORIZON_M = 1.01 * math.sqrt(3.0) * PAPER_SPACING_M
+RESOLUTIONS = {"quick": 4e-4, "default": 3e-4, "fine": 2.4e-4, "paper": PAPER_SPACING_M,
+               "paper-fine": PAPER_HORIZON_M / 3}
 
 # the horizon held fixed under refinement (m); None anywhere below means 3 spacings, the
 # horizon of the original model, which moves with the grid (--horizon 3dx)
 DEFAULT_HORIZON_M = 1.2e-3
+
+# Resolutions that are a whole discretisation: their own horizon and fix peri/dg keywords
+# (the quadrature and surface correction; doc/fix_peri_dg.rst). A family of 1.75 spacings
+# holds 26 partners with all-in/all-out volumes, whose bulk stiffness is 25% above the
+# continuum's (sum |xi| V over the family against pi delta^4); partial volumes and the
+# isotropic correction give the continuum's stiffness at any ratio. paper-fine is the
+# paper's horizon at 3 spacings: whether the paper's discretisation is converged.
+PAPER_DG = "quadrature gauss 3 correction isotropic"
+CONFIGURATIONS = {"paper": dict(horizon=PAPER_HORIZON_M, dg=PAPER_DG),
+                  "paper-fine": dict(horizon=PAPER_HORIZON_M, dg=PAPER_DG)}
+# the horizon argument's default: the resolution's own horizon if it has one, else
+# DEFAULT_HORIZON_M
+RESOLUTION_HORIZON = "resolution"
+
+
+def resolve_horizon(resolution: str, horizon):
+    """The horizon a run uses (m; None: 3 spacings): `horizon`, unless it is
+    RESOLUTION_HORIZON, the resolution's own horizon (CONFIGURATIONS) or DEFAULT_HORIZON_M."""
+    if isinstance(horizon, str) and horizon == RESOLUTION_HORIZON:
+        return CONFIGURATIONS.get(resolution, {}).get("horizon", DEFAULT_HORIZON_M)
+    return horizon
+
+
+def configuration_dg(resolution: str) -> str:
+    """fix peri/dg keywords of a resolution ('' for fix peri/dg's defaults)."""
+    return CONFIGURATIONS.get(resolution, {}).get("dg", "")
+
 
 BAR = dict(bar_youngs_modulus_Pa=190e9, bar_density_kg_m3=7850.0, bar_diameter_m=0.019)
 SPECIMEN = dict(specimen_diameter_m=0.010, specimen_thickness_m=0.005)
@@ -79,39 +113,52 @@ def horizon_of(dx: float, horizon: float | None) -> float:
     return 3 * dx if horizon is None else horizon
 
 
-def parse_horizon(text: str) -> float | None:
-    """--horizon: a length in m, or '3dx' for the original 3 spacings."""
+def parse_horizon(text: str) -> float | None | str:
+    """--horizon: a length in m, '3dx' for the original 3 spacings, or 'resolution' for the
+    resolution's own (RESOLUTION_HORIZON)."""
     if str(text).strip().lower() == "3dx":
         return None
+    if str(text).strip().lower() == RESOLUTION_HORIZON:
+        return RESOLUTION_HORIZON
     try:
         return float(text)
     except ValueError:
-        raise PeriShpbError(f"--horizon {text}: give the horizon in m (e.g. 1.2e-3) or 3dx "
-                            "(3 particle spacings)") from None
+        raise PeriShpbError(f"--horizon {text}: give the horizon in m (e.g. 1.2e-3), 3dx "
+                            "(3 particle spacings) or resolution (the resolution's own)") \
+            from None
 
 
-def discretisation_variables(dx: float, horizon: float | None, contact: str) -> dict:
+def discretisation_variables(dx: float, horizon: float | None, contact: str,
+                             resolution: str | None = None) -> dict:
     """brazil.include's variables of a discretisation: spacing, horizon (None: 3 dx, deck
-    value 0), contact law; checked, so that a bad value fails before any run."""
+    value 0), contact law, and a configuration's fix peri/dg keywords (`resolution`);
+    checked, so that a bad value fails before any run."""
     if contact not in CONTACTS:
         raise PeriShpbError(f"unknown contact '{contact}': use {', '.join(CONTACTS)}")
     if horizon is not None:
-        if not (math.isfinite(horizon) and 1e-5 <= horizon <= 5e-3):
-            raise PeriShpbError(f"--horizon {horizon:g}: give the horizon in m, between 1e-5 "
+        if not (isinstance(horizon, (int, float)) and math.isfinite(horizon)
+                and 1e-5 <= horizon <= 5e-3):
+            raise PeriShpbError(f"--horizon {horizon}: give the horizon in m, between 1e-5 "
                                 "and 5e-3 (the disc is 10 mm across)")
         if horizon < 1.0 * dx:
             raise PeriShpbError(f"--horizon {horizon:g} m is below the spacing {dx:g} m: a "
                                 "particle would have no bonds")
-    return dict(dx=dx, horizon=0 if horizon is None else horizon, contact_law=contact)
+    variables = dict(dx=dx, horizon=0 if horizon is None else horizon, contact_law=contact)
+    dg = configuration_dg(resolution) if resolution is not None else ""
+    if dg:
+        variables["dg"] = dg
+    return variables
 
 
 def discretisation_tag(resolution: str, horizon: float | None, contact: str) -> str:
     """The name of a discretisation's run directory: the resolution, then what differs from
-    the default (horizon DEFAULT_HORIZON_M, contact DEFAULT_CONTACT)."""
+    its default (the resolution's own horizon, or DEFAULT_HORIZON_M; contact
+    DEFAULT_CONTACT)."""
     tag = resolution
+    own = resolve_horizon(resolution, RESOLUTION_HORIZON)
     if horizon is None:
         tag += "-h3dx"
-    elif horizon != DEFAULT_HORIZON_M:
+    elif horizon != own:
         tag += f"-h{horizon * 1e3:g}mm"
     if contact != DEFAULT_CONTACT:
         tag += f"-{contact}"
@@ -213,13 +260,15 @@ def assemble_test(workdir: Path, rate: float | None, stride: int = 5) -> ShpbTes
     return load_run(Path(workdir), rate, stride)
 
 
-def run_once(amplitude: float, dx: float, rate: float, workdir: Path, nranks: int,
+def run_once(amplitude: float, resolution: str, rate: float, workdir: Path, nranks: int,
              duration: float, tmax: float, material: str, quiet: bool,
-             effects: dict | None = None, horizon: float | None = DEFAULT_HORIZON_M,
+             effects: dict | None = None, horizon: float | None | str = RESOLUTION_HORIZON,
              contact: str = DEFAULT_CONTACT, fail_drop: float = 0.2) -> RunResult:
+    dx = spacing(resolution)
+    horizon = resolve_horizon(resolution, horizon)
     variables = dict(rate=rate, amp=amplitude, dur=duration, tmax=tmax, fail_drop=fail_drop,
                      material=material, include=include_path(),
-                     **discretisation_variables(dx, horizon, contact),
+                     **discretisation_variables(dx, horizon, contact, resolution),
                      **effect_variables(effects or {}, dx))
     log, wall = run_deck(deck_path(), workdir, variables, nranks=nranks,
                          label=f"amplitude {amplitude / 1e6:7.2f} MPa:", total_time=tmax,
@@ -237,25 +286,30 @@ STEP_LIMIT = 2.0
 
 
 def next_amplitude(history: list[RunResult], target: float) -> float:
-    """Secant step on log(rate) = p log(amplitude) + q (a power law; p = 1 to start), limited
-    to a factor STEP_LIMIT per run: the simulated rate is not a smooth function of the pulse
-    (a gauge crossed by a crack reads absurd rates), and an unlimited step from such a run
-    sends the next pulse to a few MPa."""
-    last = history[-1]
-    rate = last.summary["strain_rate_per_s"]
+    """The next pulse amplitude of a run history (next_pulse of its amplitudes and rates)."""
+    return next_pulse([(r.amplitude_Pa, r.summary["strain_rate_per_s"]) for r in history],
+                      target)
+
+
+def next_pulse(points: list[tuple[float, float]], target: float) -> float:
+    """Secant step on log(rate) = p log(amplitude) + q (a power law; p = 1 to start) through
+    the last two (amplitude, strain rate) points, limited to a factor STEP_LIMIT per run: the
+    simulated rate is not a smooth function of the pulse (a gauge crossed by a crack reads
+    absurd rates), and an unlimited step from such a run sends the next pulse to a few MPa."""
+    amplitude, rate = points[-1]
     if not (rate > 0 and math.isfinite(rate)):
-        return last.amplitude_Pa * STEP_LIMIT
+        return amplitude * STEP_LIMIT
 
     slope = 1.0
-    if len(history) > 1 and plausible_rate(rate, target) and plausible_rate(
-            history[-2].summary["strain_rate_per_s"], target):
-        prev = history[-2]
-        d_amp = math.log(last.amplitude_Pa / prev.amplitude_Pa)
-        d_rate = math.log(rate / prev.summary["strain_rate_per_s"])
+    if len(points) > 1 and plausible_rate(rate, target) and plausible_rate(points[-2][1],
+                                                                           target):
+        prev_amplitude, prev_rate = points[-2]
+        d_amp = math.log(amplitude / prev_amplitude)
+        d_rate = math.log(rate / prev_rate)
         slope = d_rate / d_amp if d_amp != 0 and d_rate != 0 else 1.0
         slope = min(max(slope, 0.3), 3.0)
     factor = math.exp(math.log(target / rate) / slope)
-    return last.amplitude_Pa * min(max(factor, 1 / STEP_LIMIT), STEP_LIMIT)
+    return amplitude * min(max(factor, 1 / STEP_LIMIT), STEP_LIMIT)
 
 
 def default_tmax(duration: float, rate: float) -> float:
@@ -268,17 +322,19 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
              amplitude: float | None = None, duration: float = 100e-6,
              tmax: float | None = None, material: str = "ZrB2-SiC", tolerance: float = 0.02,
              max_runs: int = 6, quiet: bool = False, effects: dict | None = None,
-             horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT,
-             fail_drop: float = 0.2, accept=None) -> RunResult:
+             horizon: float | None | str = RESOLUTION_HORIZON,
+             contact: str = DEFAULT_CONTACT, fail_drop: float = 0.2,
+             accept=None) -> RunResult:
     """Run the test at `rate`, adjusting the pulse amplitude until the specimen gauge's strain
     rate is within `tolerance` of it (or, given `accept`, until accept(runs so far) is true;
     a run beyond `tolerance` is still an error); `out` ends up holding the final run in the
     measured-data format plus summary.json, the deck, the log and damage dumps. `effects` ({name: value},
     see EFFECTS) plant model extensions; the law of an rate_gc_* effect replaces the
-    material's. `horizon` (m; None: 3 spacings) and `contact` (CONTACTS) complete the
-    discretisation. A run ends once the splitting stress has fallen below `fail_drop` of its
+    material's. `horizon` (m; None: 3 spacings; default the resolution's own) and `contact`
+    (CONTACTS) complete the discretisation. A run ends once the splitting stress has fallen below `fail_drop` of its
     peak (brazil.include's fail_drop)."""
     dx = spacing(resolution)
+    horizon = resolve_horizon(resolution, horizon)
     discretisation_variables(dx, horizon, contact)
     if rate <= 0:
         raise PeriShpbError("the target strain rate must be positive")
@@ -289,7 +345,7 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
     runs_dir = out / "runs"
     history: list[RunResult] = []
     for k in range(max_runs):
-        result = run_once(amp, dx, rate, runs_dir / f"run{k + 1}", nranks, duration, tmax,
+        result = run_once(amp, resolution, rate, runs_dir / f"run{k + 1}", nranks, duration, tmax,
                           material, quiet, effects, horizon, contact, fail_drop)
         history.append(result)
         got = result.summary["strain_rate_per_s"]
@@ -389,14 +445,15 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
                       material: str = BASELINE_MATERIAL, rate: float | None = None,
                       effects: dict | None = None, quiet: bool = False,
                       tpost: float = 0.0, tmax: float | None = None,
-                      tmin: float = 0.0, horizon: float | None = DEFAULT_HORIZON_M,
+                      tmin: float = 0.0, horizon: float | None | str = RESOLUTION_HORIZON,
                       contact: str = DEFAULT_CONTACT) -> dict:
     """One run of a measured test, driven by its own incident wave: OUT gets the simulated
     test in the measured-data format and comparison.json (features of both, waveform
     residuals). The run stops `tpost` after the disc has failed (but not before `tmin`), or
     `tmax` of specimen time after the pulse reaches it (default: when the pulse is over)."""
     dx = spacing(resolution)
-    discretisation = discretisation_variables(dx, horizon, contact)
+    horizon = resolve_horizon(resolution, horizon)
+    discretisation = discretisation_variables(dx, horizon, contact, resolution)
     measured_test = load_test(test_dir)
     check_matches_decks(measured_test.setup, str(Path(test_dir) / "test.json"))
     measured = reduce_test(measured_test, ReductionOptions())

@@ -30,6 +30,7 @@ import shutil
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
+import dataclasses
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -41,8 +42,10 @@ from .errors import PeriShpbError
 from .lammps import run_deck
 from .reduce import summary_dict
 from .resources import examples_dir
-from .simulate import (BASELINE_GC, DEFAULT_CONTACT, DEFAULT_HORIZON_M, discretisation_tag,
-                       discretisation_variables, horizon_of, log_counts, reduce_run, spacing)
+from .simulate import (BASELINE_GC, DEFAULT_CONTACT, DEFAULT_HORIZON_M, RESOLUTION_HORIZON,
+                       discretisation_tag, resolve_horizon,
+                       discretisation_variables, horizon_of, log_counts, next_pulse, reduce_run,
+                       spacing)
 
 
 def deck_dir() -> Path:
@@ -194,14 +197,16 @@ class RunCache:
     """Runs of the study, each in its own directory, reused when already done."""
 
     def __init__(self, root: Path, resolution: str, ranks: int, progress: Progress,
-                 horizon: float | None = DEFAULT_HORIZON_M, contact: str = DEFAULT_CONTACT,
-                 extra_variables: dict | None = None):
+                 horizon: float | None | str = RESOLUTION_HORIZON,
+                 contact: str = DEFAULT_CONTACT, extra_variables: dict | None = None):
         self.root, self.resolution, self.ranks, self.progress = Path(root), resolution, ranks, \
             progress
         self.dx = spacing(resolution)
+        self.horizon = horizon = resolve_horizon(resolution, horizon)
         # extra_variables: more brazil.include variables for every run (benchmarks), part
         # of the run directories' name
-        self.discretisation = dict(discretisation_variables(self.dx, horizon, contact),
+        self.discretisation = dict(discretisation_variables(self.dx, horizon, contact,
+                                                            resolution),
                                    **(extra_variables or {}))
         self.tag = discretisation_tag(resolution, horizon, contact) + "".join(
             f"-{k}-{v}" for k, v in sorted((extra_variables or {}).items()))
@@ -272,6 +277,52 @@ def baseline_stage(cache: RunCache, test: StudyTest, pulse_Pa: float) -> Run:
     return cache.run(test, "baseline", pulse_Pa, BASELINE_GC)
 
 
+LAW_MAX_RUNS = 6                     # pulse-tuning runs per test of a given law
+
+
+def law_stage(cache: RunCache, test: StudyTest, gc: float, pulse_Pa: float,
+              stage: str = "law") -> list[Run]:
+    """A given G_c (a law evaluated at the test's rate, as the paper ran Eq 4.1) with the
+    incident pulse tuned until the strain rate is the test's within RATE_TOL, from pulse_Pa
+    (simulate.next_pulse's limited secant; at most LAW_MAX_RUNS runs). Its peak is the
+    law's prediction; the last run is the nearest in rate only when the tuning converged, so
+    take the prediction from nearest_in_rate."""
+    runs = [cache.run(test, stage, pulse_Pa, gc)]
+    while len(runs) < LAW_MAX_RUNS and not abs(runs[-1].errors(test)[0]) <= RATE_TOL:
+        pulse = next_pulse([(r.amplitude_Pa, r.strain_rate_per_s) for r in runs], test.rate)
+        runs.append(cache.run(test, stage, pulse, gc))
+    return runs
+
+
+def nearest_in_rate(runs: list[Run], test: StudyTest) -> Run:
+    """The run whose strain rate is nearest the test's (a non-finite rate is farthest)."""
+    def miss(run):
+        d_rate = run.errors(test)[0]
+        return abs(d_rate) if math.isfinite(d_rate) else math.inf
+    return min(runs, key=miss)
+
+
+def law_predictions(cache: RunCache, tests: list[StudyTest], gc_of_rate, jobs: int = 1) -> list:
+    """Each test run with the G_c a law gives at its rate (gc_of_rate), its pulse tuned to
+    its strain rate (law_stage, from the inversion's start): one row per test with the
+    predicted peak against the measured and the paper's simulated peak."""
+    def predict(test):
+        pulse, _ = inversion_start(test, cache.resolution, cache.horizon)
+        gc = float(gc_of_rate(test.rate))
+        runs = law_stage(cache, test, gc, pulse)
+        run = nearest_in_rate(runs, test)
+        d_rate, d_peak = run.errors(test)
+        paper = test.paper_peak_MPa
+        return dict(rate=test.rate, gc=gc, strain_rate=run.strain_rate_per_s,
+                    rate_converged=bool(abs(d_rate) <= RATE_TOL), pulse_Pa=run.amplitude_Pa,
+                    peak_MPa=run.peak_stress_MPa, measured_MPa=test.peak_MPa,
+                    paper_MPa=paper, error_vs_measured=d_peak,
+                    error_vs_paper=(run.peak_stress_MPa / paper - 1) if paper else None,
+                    failed=run.failed, runs=len(runs), wall_s=sum(r.wall_s for r in runs),
+                    particles=run.particles, bonds=run.bonds)
+    return parallel_map(predict, tests, jobs)
+
+
 def best_run(runs: list[Run], test: StudyTest) -> Run:
     """The run closest to the targets, each error in units of its tolerance."""
     def distance(run):
@@ -290,8 +341,16 @@ PRIOR_JACOBIAN = np.array([[1.0, 0.0],     # d ln rate / d (ln pulse, ln G_c)
                            [0.3, 0.45]])   # d ln peak / d (ln pulse, ln G_c)
 
 
-def inversion_start(test: StudyTest, resolution: str) -> tuple[float, float]:
-    g_start, pulse_start = STARTS.get(resolution, STARTS["default"])
+def inversion_start(test: StudyTest, resolution: str,
+                    horizon: float | None = DEFAULT_HORIZON_M) -> tuple[float, float]:
+    """(pulse, G_c) to start from. A resolution without its own start takes the default's,
+    its G_c scaled by the critical-stretch rule (G_c ~ horizon at a fixed strength)."""
+    if resolution in STARTS:
+        g_start, pulse_start = STARTS[resolution]
+    else:
+        g_start, pulse_start = STARTS["default"]
+        if horizon is not None:
+            g_start *= horizon / DEFAULT_HORIZON_M
     return pulse_start * test.rate, g_start * (test.peak_MPa / 230.85) ** 2
 
 
@@ -328,7 +387,7 @@ def inversion_stage(cache: RunCache, test: StudyTest) -> list[Run]:
     improve on the best), with the Jacobian of the least-squares plane through
     all runs once they spread over both unknowns (response_plane), before that the prior
     PRIOR_JACOBIAN with secant updates along steps long enough to measure a slope."""
-    amp0, gc0 = inversion_start(test, cache.resolution)
+    amp0, gc0 = inversion_start(test, cache.resolution, cache.horizon)
     x = np.array([math.log(amp0), math.log(gc0)])
     target = np.array([math.log(test.rate), math.log(test.peak_MPa)])
     runs: list[Run] = []
@@ -435,7 +494,7 @@ class StudyOptions:
     quiet: bool = False
     figures: bool = True
     diagnose: str | None = None      # resolution of a diagnosis of the data (None: none)
-    horizon: float | None = DEFAULT_HORIZON_M   # m; None: 3 spacings
+    horizon: float | None | str = RESOLUTION_HORIZON   # m; None: 3 spacings
     contact: str = DEFAULT_CONTACT              # bar-specimen contact (simulate.CONTACTS)
 
 
@@ -480,6 +539,8 @@ def diagnose_data(out: Path, tests: list, options: StudyOptions, jobs: int) -> d
 
 def run_study(options: StudyOptions) -> dict:
     dx = spacing(options.resolution)
+    options = dataclasses.replace(options, horizon=resolve_horizon(options.resolution,
+                                                                   options.horizon))
     tests = load_study_tests(Path(options.data or default_data()), options.rates)
     if len(tests) < 2:
         raise PeriShpbError("the study needs at least two tests to fit G_dc = a rate + b")

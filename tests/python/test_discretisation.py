@@ -42,11 +42,13 @@ def test_run_directories_keep_discretisations_apart():
 def test_the_default_discretisation_is_the_objective_one():
     """A fixed horizon of 1.2 mm and the Hertz contact, unless the user asks for the original
     model (--horizon 3dx --contact penalty)."""
-    from peri_shpb.simulate import DEFAULT_CONTACT, DEFAULT_HORIZON_M, RESOLUTIONS
+    from peri_shpb.simulate import (DEFAULT_CONTACT, DEFAULT_HORIZON_M, RESOLUTIONS,
+                                    resolve_horizon)
 
     parser = cli.build_parser()
     args = parser.parse_args(["simulate", "--rate", "13.48", "--out", "x"])
-    assert (args.horizon, args.contact) == (DEFAULT_HORIZON_M, DEFAULT_CONTACT) == (1.2e-3, "hertz")
+    assert (resolve_horizon(args.resolution, args.horizon), args.contact) \
+        == (DEFAULT_HORIZON_M, DEFAULT_CONTACT) == (1.2e-3, "hertz")
     # the named resolutions are whole numbers of spacings to the default horizon
     assert [round(DEFAULT_HORIZON_M / RESOLUTIONS[n], 9) for n in ("quick", "default", "fine")] \
         == [3, 4, 5]
@@ -71,7 +73,7 @@ def test_cli_refuses_a_horizon_that_is_neither_a_length_nor_3dx(capsys):
     with pytest.raises(SystemExit) as stop:
         cli.main(["simulate", "--rate", "13.48", "--out", "x", "--horizon", "3 dx"])
     assert stop.value.code == 2
-    assert "give the horizon in m (e.g. 1.2e-3) or 3dx" in capsys.readouterr().err
+    assert "give the horizon in m (e.g. 1.2e-3), 3dx" in capsys.readouterr().err
 
 
 def test_cli_refuses_an_unknown_contact(capsys):
@@ -99,3 +101,33 @@ def test_cli_takes_a_spacing_as_resolution_and_refuses_a_bad_one(capsys):
         cli.main(["simulate", "--rate", "13.48", "--out", "x", "--resolution", "0.24"])
     assert stop.value.code == 2
     assert "a spacing in mm given for m?" in capsys.readouterr().err
+
+
+def test_the_paper_resolutions_are_the_papers_configuration():
+    """--resolution paper: 120 000 particles' worth of spacing over the disc and a horizon of
+    1.01 cell diagonals (about 0.26 mm, 1.75 spacings) with partial volumes and the isotropic
+    correction; paper-fine: the same horizon at 3 spacings. An explicit --horizon still wins."""
+    import math
+
+    from peri_shpb.simulate import (PAPER_DG, PAPER_HORIZON_M, RESOLUTIONS, configuration_dg,
+                                    resolve_horizon)
+
+    dx = RESOLUTIONS["paper"]
+    assert math.pi * 0.005 ** 2 * 0.005 / dx ** 3 == pytest.approx(120000, rel=1e-12)
+    assert PAPER_HORIZON_M == pytest.approx(1.01 * math.sqrt(3) * dx, rel=1e-12)
+    assert PAPER_HORIZON_M == pytest.approx(0.2597e-3, rel=1e-3)
+    assert PAPER_HORIZON_M / RESOLUTIONS["paper-fine"] == pytest.approx(3.0, rel=1e-12)
+    parser = cli.build_parser()
+    args = parser.parse_args(["study", "--out", "x", "--resolution", "paper"])
+    assert resolve_horizon(args.resolution, args.horizon) == PAPER_HORIZON_M
+    variables = discretisation_variables(dx, PAPER_HORIZON_M, "hertz", "paper")
+    assert variables["dg"] == PAPER_DG == configuration_dg("paper-fine")
+    assert "dg" not in discretisation_variables(3e-4, 1.2e-3, "hertz", "default")
+    args = parser.parse_args(["study", "--out", "x", "--resolution", "paper", "--horizon",
+                              "1.2e-3"])
+    assert resolve_horizon(args.resolution, args.horizon) == 1.2e-3
+    args = parser.parse_args(["study", "--out", "x", "--horizon", "resolution"])
+    assert resolve_horizon(args.resolution, args.horizon) == 1.2e-3
+    # the run directories of a configuration at its own horizon carry no horizon suffix
+    assert discretisation_tag("paper", PAPER_HORIZON_M, "hertz") == "paper"
+    assert discretisation_tag("paper", 1.2e-3, "hertz") == "paper-h1.2mm"

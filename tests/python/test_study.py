@@ -55,7 +55,7 @@ class FakeCache:
     each with the multiplicative noise the simulated gauge and peak show."""
 
     def __init__(self, rate_scale, peak_scale, noise, seed):
-        self.resolution, self.dx = "default", 4e-4
+        self.resolution, self.dx, self.horizon = "default", 4e-4, 1.2e-3
         self.rate_scale, self.peak_scale, self.noise = rate_scale, peak_scale, noise
         self.rng = np.random.default_rng(seed)
         self.calls = 0
@@ -82,6 +82,49 @@ def test_inversion_reaches_both_targets_through_noise(seed):
     d_rate, d_peak = best.errors(test)
     assert abs(d_rate) <= S.RATE_TOL and abs(d_peak) <= S.PEAK_TOL
     assert len(runs) <= S.MAX_RUNS
+
+
+def test_the_inversion_starts_a_resolution_without_its_own_start_by_the_horizon():
+    """A spacing (or paper) starts from the default study's G_c scaled as the horizon (the
+    critical-stretch rule); a named resolution keeps its own start."""
+    test = S.StudyTest(rate=13.48, peak_MPa=230.85, label="13.48")
+    g_default, pulse_default = S.STARTS["default"]
+    g_quick, pulse_quick = S.STARTS["quick"]
+    assert S.inversion_start(test, "quick", 0.6e-3) == (pulse_quick * 13.48, g_quick)
+    pulse, gc = S.inversion_start(test, "2e-4", 0.8e-3)
+    assert pulse == pytest.approx(pulse_default * 13.48)
+    assert gc == pytest.approx(g_default * 0.8e-3 / 1.2e-3)
+    assert S.inversion_start(test, "3e-4", None)[1] == pytest.approx(g_default)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_law_is_run_at_its_g_c_with_the_pulse_tuned_to_each_rate(seed):
+    """law_stage tunes only the pulse: G_c stays the law's, the rate reaches the test's within
+    RATE_TOL through the run-to-run noise, and law_predictions reports the peak against the
+    measured and the paper's."""
+    tests = [S.StudyTest(rate=13.48, peak_MPa=230.85, label="13.48", paper_peak_MPa=226.29),
+             S.StudyTest(rate=53.61, peak_MPa=498.14, label="53.61", paper_peak_MPa=503.83)]
+    cache = FakeCache(rate_scale=0.6, peak_scale=300.0, noise=0.007, seed=seed)
+    law = lambda rate: 27.13 * rate + 43.80   # noqa: E731
+    rows = S.law_predictions(cache, tests, law)
+    for row, test in zip(rows, tests):
+        assert row["gc"] == pytest.approx(law(test.rate))
+        assert row["rate_converged"] and abs(row["strain_rate"] / test.rate - 1) <= S.RATE_TOL
+        assert 1 < row["runs"] <= S.LAW_MAX_RUNS
+        assert row["error_vs_measured"] == pytest.approx(row["peak_MPa"] / test.peak_MPa - 1)
+        assert row["error_vs_paper"] == pytest.approx(row["peak_MPa"] / test.paper_peak_MPa - 1)
+
+
+def test_the_nearest_run_in_rate_ignores_a_gauge_that_read_nothing():
+    test = S.StudyTest(rate=30.0, peak_MPa=360.0, label="30")
+
+    def run(rate):
+        return S.Run(rate=30.0, amplitude_Pa=1e8, gc=1e3, stage="law", directory="",
+                     strain_rate_per_s=rate, peak_stress_MPa=300.0, time_to_peak_s=None,
+                     equilibrium_ratio_at_peak=None, particles=1, bonds=1, wall_s=0.0, steps=1,
+                     failed=True)
+    runs = [run(float("nan")), run(25.0), run(33.0)]
+    assert S.nearest_in_rate(runs, test) is runs[2]
 
 
 # ------------------------------------------------------------------ study.json is JSON
