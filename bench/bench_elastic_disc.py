@@ -6,6 +6,9 @@ against E / (1 + 3 nu) = 285.7 GPa (plane stress at the centre, nu = 1/4, sigma_
 
 Usage: bench/bench_elastic_disc.py [--laws hertz penalty] [--dg "" "correction energy"
                                    "quadrature gauss 3 correction isotropic"] [--dx 4e-4]
+                                   [--horizon 0] [--resolution paper]
+--horizon 0 is 3 dx (the model the documented slopes at 0.4 and 0.5 mm were measured with);
+--resolution paper is the paper's configuration (its spacing and horizon, 1.75 spacings).
 """
 
 import argparse
@@ -18,7 +21,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 from peri_shpb.lammps import run_deck  # noqa: E402
-from peri_shpb.simulate import reduce_run  # noqa: E402
+from peri_shpb.simulate import RESOLUTIONS, reduce_run, resolve_horizon  # noqa: E402
 
 THEORY_GPA = 500.0 / (1.0 + 3.0 * 0.25)
 
@@ -29,18 +32,25 @@ def main(argv=None):
     parser.add_argument("--dg", nargs="+", default=["", "correction energy",
                                                     "quadrature gauss 3 correction isotropic"])
     parser.add_argument("--dx", type=float, default=4e-4)
+    parser.add_argument("--horizon", type=float, default=0.0, help="m; 0: 3 dx")
+    parser.add_argument("--resolution", choices=["paper", "paper-fine"],
+                        help="the paper's configuration: sets --dx and --horizon")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args(argv)
+    if args.resolution:
+        args.dx = RESOLUTIONS[args.resolution]
+        args.horizon = resolve_horizon(args.resolution, "resolution")
     out = args.out or Path(tempfile.mkdtemp(prefix="bench_elastic_"))
+    print(f"dx {args.dx * 1e3:.4f} mm, horizon "
+          + (f"{args.horizon * 1e3:.4f} mm" if args.horizon else "3 dx"))
     print(f"theory E/(1+3 nu) = {THEORY_GPA:.1f} GPa; slopes of stress on strain (GPa) over "
           "20-50%, 30-70%, 50-90% of the peak, and their largest deviation", flush=True)
     for law in args.laws:
         for dg in args.dg:
             work = out / f"{law}_{dg.replace(' ', '-') or 'defaults'}"
             run_deck(ROOT / "examples/brazil/in.brazil_53.61", work,
-                     # the pulse of the original calibration (bench_contact_offsets), horizon
-                     # 3 dx: the model the documented slopes were measured with
-                     dict(contact_law=law, dg=dg, gc=1e7, amp=310.938e6, horizon=0,
+                     # the pulse of the original calibration (bench_contact_offsets)
+                     dict(contact_law=law, dg=dg, gc=1e7, amp=310.938e6, horizon=args.horizon,
                           tmax=30e-6, tpost=0, ndump=10 ** 9,
                           gauge_reading="ends",
                           dx=args.dx, include=ROOT / "examples/brazil/brazil.include"),

@@ -58,7 +58,7 @@ PAPER_ELEMENTS = 120000
 PAPER_SPACING_M = (SPECIMEN_VOLUME_M3 / PAPER_ELEMENTS) ** (1 / 3)
 PAPER_HORIZON_M = 1.01 * math.sqrt(3.0) * PAPER_SPACING_M
 RESOLUTIONS = {"quick": 4e-4, "default": 3e-4, "fine": 2.4e-4, "paper": PAPER_SPACING_M,
-               "paper-fine": PAPER_HORIZON_M / 3}
+               "paper-fine": PAPER_HORIZON_M / 2.5}
 
 # the horizon held fixed under refinement (m); None anywhere below means 3 spacings, the
 # horizon of the original model, which moves with the grid (--horizon 3dx)
@@ -68,8 +68,9 @@ DEFAULT_HORIZON_M = 1.2e-3
 # (the quadrature and surface correction; doc/fix_peri_dg.rst). A family of 1.75 spacings
 # holds 26 partners with all-in/all-out volumes, whose bulk stiffness is 25% above the
 # continuum's (sum |xi| V over the family against pi delta^4); partial volumes and the
-# isotropic correction give the continuum's stiffness at any ratio. paper-fine is the
-# paper's horizon at 3 spacings: whether the paper's discretisation is converged.
+# isotropic correction give the continuum's stiffness at any ratio (doc/study.rst measures
+# it). paper-fine is the paper's horizon at 2.5 spacings (349 000 particles; 3 spacings
+# would be 605 000 and about 120 M bonds): whether the paper's discretisation is converged.
 PAPER_DG = "quadrature gauss 3 correction isotropic"
 CONFIGURATIONS = {"paper": dict(horizon=PAPER_HORIZON_M, dg=PAPER_DG),
                   "paper-fine": dict(horizon=PAPER_HORIZON_M, dg=PAPER_DG)}

@@ -106,7 +106,7 @@ def test_cli_takes_a_spacing_as_resolution_and_refuses_a_bad_one(capsys):
 def test_the_paper_resolutions_are_the_papers_configuration():
     """--resolution paper: 120 000 particles' worth of spacing over the disc and a horizon of
     1.01 cell diagonals (about 0.26 mm, 1.75 spacings) with partial volumes and the isotropic
-    correction; paper-fine: the same horizon at 3 spacings. An explicit --horizon still wins."""
+    correction; paper-fine: the same horizon at 2.5 spacings. An explicit --horizon still wins."""
     import math
 
     from peri_shpb.simulate import (PAPER_DG, PAPER_HORIZON_M, RESOLUTIONS, configuration_dg,
@@ -116,7 +116,7 @@ def test_the_paper_resolutions_are_the_papers_configuration():
     assert math.pi * 0.005 ** 2 * 0.005 / dx ** 3 == pytest.approx(120000, rel=1e-12)
     assert PAPER_HORIZON_M == pytest.approx(1.01 * math.sqrt(3) * dx, rel=1e-12)
     assert PAPER_HORIZON_M == pytest.approx(0.2597e-3, rel=1e-3)
-    assert PAPER_HORIZON_M / RESOLUTIONS["paper-fine"] == pytest.approx(3.0, rel=1e-12)
+    assert PAPER_HORIZON_M / RESOLUTIONS["paper-fine"] == pytest.approx(2.5, rel=1e-12)
     parser = cli.build_parser()
     args = parser.parse_args(["study", "--out", "x", "--resolution", "paper"])
     assert resolve_horizon(args.resolution, args.horizon) == PAPER_HORIZON_M
