@@ -42,10 +42,10 @@ from .errors import PeriShpbError
 from .lammps import run_deck
 from .reduce import summary_dict
 from .resources import examples_dir
-from .simulate import (BASELINE_GC, DEFAULT_CONTACT, DEFAULT_HORIZON_M, RESOLUTION_HORIZON,
-                       discretisation_tag, resolve_horizon,
+from .simulate import (BASELINE_GC, DEFAULT_CONTACT, DEFAULT_HORIZON_M,  # noqa: F401
+                       PAPER_HORIZON_M, RESOLUTION_HORIZON, discretisation_tag,
                        discretisation_variables, horizon_of, log_counts, next_pulse, reduce_run,
-                       spacing)
+                       resolve_horizon, spacing)
 
 
 def deck_dir() -> Path:
@@ -70,7 +70,6 @@ def __getattr__(name):
 
 
 EQ_4_1 = (27.13, 43.80)              # the paper's fitted law G_dc = a rate + b
-PAPER_HORIZON_M = 1.01 * math.sqrt(3.0) * (math.pi * 0.005 ** 2 * 0.005 / 120000) ** (1 / 3)
 PULSE_DURATION_S = 200e-6            # half-sine; the peak comes on its rising half
 PEAK_TOL = 0.01
 RATE_TOL = 0.03                      # the simulated gauge rate scatters by about 2%
