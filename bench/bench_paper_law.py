@@ -12,6 +12,9 @@ horizon.
 
 Usage: bench/bench_paper_law.py [--resolution paper] [--horizon H] [--rates 13.48 53.61]
                                 [--law 27.13 43.80] [--carry-from paper --exponent K]
+                                [--pulse-scale S] [--pulses-from JSON --max-runs 1]
+--pulses-from JSON --max-runs 1 runs each test once at the pulse an earlier run of this
+benchmark tuned: a comparison of two configurations at the same pulse and G_c.
                                 [--out DIR] [--json FILE] [--jobs J] [--ranks N]
 On 2 cores, two at a time: a run in the paper's configuration takes about 3-6 min, at the
 default resolution 15-40 s; a test takes 1-4 runs.
@@ -42,6 +45,14 @@ def main(argv=None):
     parser.add_argument("--exponent", type=float, default=1.0,
                         help="K of G_c ~ horizon^K for --carry-from (default 1: the "
                              "critical-stretch scaling)")
+    parser.add_argument("--pulse-scale", type=float, default=1.0,
+                        help="multiplies the first pulse of every test (the study's start); "
+                             "a start only, the tuning owns the pulse")
+    parser.add_argument("--pulses-from", type=Path, metavar="JSON",
+                        help="start each test from the pulse an earlier --json tuned for it")
+    parser.add_argument("--max-runs", type=int, default=study.LAW_MAX_RUNS,
+                        help="runs per test; 1 with --pulses-from compares at fixed pulses "
+                             f"(default {study.LAW_MAX_RUNS})")
     parser.add_argument("--contact", default="hertz")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--ranks", type=int, default=1)
@@ -64,7 +75,12 @@ def main(argv=None):
         f"{horizon * 1e3:.4f} mm (m = {horizon / cache.dx:.3f}), contact {args.contact}, "
         f"fix peri/dg '{cache.discretisation.get('dg', '')}'")
     cache.progress.begin_stage("law", 2 * len(tests))
-    rows = law_predictions(cache, tests, lambda rate: scale * (a * rate + b), args.jobs)
+    start_pulses = None
+    if args.pulses_from:
+        start_pulses = {r["rate"]: r["pulse_Pa"]
+                        for r in json.loads(args.pulses_from.read_text())["rows"]}
+    rows = law_predictions(cache, tests, lambda rate: scale * (a * rate + b), args.jobs,
+                           args.pulse_scale, start_pulses, args.max_runs)
     print(f"{'rate':>6} {'G_c':>7} {'its rate':>8} {'peak':>7} {'measured':>8} {'paper':>7} "
           f"{'vs meas.':>8} {'vs paper':>8} {'runs':>4} {'wall s':>6}")
     for r in rows:

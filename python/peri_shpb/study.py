@@ -280,14 +280,15 @@ LAW_MAX_RUNS = 6                     # pulse-tuning runs per test of a given law
 
 
 def law_stage(cache: RunCache, test: StudyTest, gc: float, pulse_Pa: float,
-              stage: str = "law") -> list[Run]:
+              stage: str = "law", max_runs: int = LAW_MAX_RUNS) -> list[Run]:
     """A given G_c (a law evaluated at the test's rate, as the paper ran Eq 4.1) with the
     incident pulse tuned until the strain rate is the test's within RATE_TOL, from pulse_Pa
     (simulate.next_pulse's limited secant; at most LAW_MAX_RUNS runs). Its peak is the
     law's prediction; the last run is the nearest in rate only when the tuning converged, so
-    take the prediction from nearest_in_rate."""
+    take the prediction from nearest_in_rate. max_runs = 1 is one run at pulse_Pa (a
+    comparison at a fixed pulse)."""
     runs = [cache.run(test, stage, pulse_Pa, gc)]
-    while len(runs) < LAW_MAX_RUNS and not abs(runs[-1].errors(test)[0]) <= RATE_TOL:
+    while len(runs) < max_runs and not abs(runs[-1].errors(test)[0]) <= RATE_TOL:
         pulse = next_pulse([(r.amplitude_Pa, r.strain_rate_per_s) for r in runs], test.rate)
         runs.append(cache.run(test, stage, pulse, gc))
     return runs
@@ -301,14 +302,18 @@ def nearest_in_rate(runs: list[Run], test: StudyTest) -> Run:
     return min(runs, key=miss)
 
 
-def law_predictions(cache: RunCache, tests: list[StudyTest], gc_of_rate, jobs: int = 1) -> list:
+def law_predictions(cache: RunCache, tests: list[StudyTest], gc_of_rate, jobs: int = 1,
+                    pulse_scale: float = 1.0, start_pulses: dict | None = None,
+                    max_runs: int = LAW_MAX_RUNS) -> list:
     """Each test run with the G_c a law gives at its rate (gc_of_rate), its pulse tuned to
-    its strain rate (law_stage, from the inversion's start): one row per test with the
-    predicted peak against the measured and the paper's simulated peak."""
+    its strain rate (law_stage) from start_pulses[rate] if given, else from the inversion's
+    start times pulse_scale: one row per test with the predicted peak against the measured
+    and the paper's simulated peak."""
     def predict(test):
-        pulse, _ = inversion_start(test, cache.resolution, cache.horizon)
+        pulse = (start_pulses or {}).get(test.rate) or pulse_scale * inversion_start(
+            test, cache.resolution, cache.horizon)[0]
         gc = float(gc_of_rate(test.rate))
-        runs = law_stage(cache, test, gc, pulse)
+        runs = law_stage(cache, test, gc, pulse, max_runs=max_runs)
         run = nearest_in_rate(runs, test)
         d_rate, d_peak = run.errors(test)
         paper = test.paper_peak_MPa

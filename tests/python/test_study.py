@@ -187,3 +187,15 @@ def test_every_json_writer_turns_what_cannot_be_computed_into_null():
     text = jsonio.dumps(value)
     assert strict_loads(text) == {"nan": None, "inf": None, "list": [1.0, None],
                                   "array": [0.5, None], "int": 3, "flag": True}
+
+
+def test_a_law_at_fixed_pulses_is_one_run_each_at_the_pulse_given():
+    """--pulses-from with --max-runs 1: the comparison of two configurations at the same pulse
+    and G_c runs each test once, at that pulse, whatever rate it then reaches."""
+    tests = [S.StudyTest(rate=13.48, peak_MPa=230.85, label="13.48", paper_peak_MPa=226.29)]
+    cache = FakeCache(rate_scale=0.6, peak_scale=300.0, noise=0.0, seed=0)
+    rows = S.law_predictions(cache, tests, lambda rate: 400.0, start_pulses={13.48: 97e6},
+                             max_runs=1)
+    assert cache.calls == 1 and rows[0]["runs"] == 1
+    assert rows[0]["pulse_Pa"] == 97e6 and rows[0]["gc"] == 400.0
+    assert not rows[0]["rate_converged"]          # 0.6 of the start's rate: not tuned
