@@ -31,26 +31,9 @@ from peri_shpb.study import Progress, RunCache, best_run, inversion_stage  # noq
 from peri_shpb.study_report import critical_stretch  # noqa: E402
 
 
-def scaling_exponent(horizons, gcs):
-    """Least-squares slope of ln G_c against ln horizon, with its standard error (nan with
-    two points: a line through them has no scatter to measure)."""
-    x, y = np.log(horizons), np.log(gcs)
-    design = np.column_stack([x, np.ones_like(x)])
-    coeffs, *_ = np.linalg.lstsq(design, y, rcond=None)
-    dof = len(x) - 2
-    if dof <= 0:
-        return float(coeffs[0]), float("nan")
-    residual = y - design @ coeffs
-    covariance = residual @ residual / dof * np.linalg.inv(design.T @ design)
-    return float(coeffs[0]), float(math.sqrt(covariance[0, 0]))
-
-
-def pooled_exponent(rows):
-    """One exponent over all rates: ln G_c = k ln horizon + c_rate (an offset per rate)."""
-    rates = sorted({r["rate"] for r in rows})
-    design = np.array([[math.log(r["horizon_m"])] + [float(r["rate"] == q) for q in rates]
-                       for r in rows])
-    y = np.log([r["gc"] for r in rows])
+def first_coefficient(design, y):
+    """Least-squares coefficient of the first column and its standard error (nan without
+    degrees of freedom left: a fit through its points has no scatter to measure)."""
     coeffs, *_ = np.linalg.lstsq(design, y, rcond=None)
     dof = len(y) - design.shape[1]
     if dof <= 0:
@@ -58,6 +41,20 @@ def pooled_exponent(rows):
     residual = y - design @ coeffs
     covariance = residual @ residual / dof * np.linalg.inv(design.T @ design)
     return float(coeffs[0]), float(math.sqrt(covariance[0, 0]))
+
+
+def scaling_exponent(horizons, gcs):
+    """Slope of ln G_c against ln horizon at one rate, with its standard error."""
+    x = np.log(horizons)
+    return first_coefficient(np.column_stack([x, np.ones_like(x)]), np.log(gcs))
+
+
+def pooled_exponent(rows):
+    """One exponent over all rates: ln G_c = k ln horizon + c_rate (an offset per rate)."""
+    rates = sorted({r["rate"] for r in rows})
+    design = np.array([[math.log(r["horizon_m"])] + [float(r["rate"] == q) for q in rates]
+                       for r in rows])
+    return first_coefficient(design, np.log([r["gc"] for r in rows]))
 
 
 def main(argv=None):

@@ -13,6 +13,7 @@ horizon.
 Usage: bench/bench_paper_law.py [--resolution paper] [--horizon H] [--rates 13.48 53.61]
                                 [--law 27.13 43.80] [--carry-from paper --exponent K]
                                 [--pulse-scale S] [--pulses-from JSON --max-runs 1]
+                                [--dg KEYWORDS] [--contact hertz|penalty]
 --pulses-from JSON --max-runs 1 runs each test once at the pulse an earlier run of this
 benchmark tuned: a comparison of two configurations at the same pulse and G_c.
                                 [--out DIR] [--json FILE] [--jobs J] [--ranks N]
@@ -53,6 +54,9 @@ def main(argv=None):
     parser.add_argument("--max-runs", type=int, default=study.LAW_MAX_RUNS,
                         help="runs per test; 1 with --pulses-from compares at fixed pulses "
                              f"(default {study.LAW_MAX_RUNS})")
+    parser.add_argument("--dg", metavar="KEYWORDS",
+                        help="fix peri/dg keywords in place of the configuration's ('' for "
+                             "its defaults): the quadrature changed alone")
     parser.add_argument("--contact", default="hertz")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--ranks", type=int, default=1)
@@ -61,7 +65,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     tests = study.load_study_tests(study.DEFAULT_DATA, args.rates)
     cache = RunCache(args.out, args.resolution, args.ranks, Progress(False), args.horizon,
-                     args.contact)
+                     args.contact, None if args.dg is None else dict(dg=args.dg))
     horizon = horizon_of(cache.dx, resolve_horizon(args.resolution, args.horizon))
     a, b = args.law
     scale = 1.0

@@ -208,7 +208,7 @@ class RunCache:
                                                             resolution),
                                    **(extra_variables or {}))
         self.tag = discretisation_tag(resolution, horizon, contact) + "".join(
-            f"-{k}-{v}" for k, v in sorted((extra_variables or {}).items()))
+            f"-{k}-{v}".replace(" ", "_") for k, v in sorted((extra_variables or {}).items()))
 
     def directory(self, rate: float, stage: str, amplitude: float, gc: float) -> Path:
         return (self.root / "runs" / self.tag / f"{rate:g}"
