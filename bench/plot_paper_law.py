@@ -48,6 +48,9 @@ def main(argv=None):
     ax.set_ylabel("peak splitting stress (MPa)")
     ax.set_title("Eq 4.1 run unchanged, and carried to the study's horizon")
     ax.grid(alpha=0.3)
+    # room above the points for the legend
+    low, high = ax.get_ylim()
+    ax.set_ylim(low, high + 0.45 * (high - low))
     ax.legend(fontsize="small", loc="upper left")
     fig.tight_layout()
     args.png.parent.mkdir(parents=True, exist_ok=True)
