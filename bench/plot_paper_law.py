@@ -41,12 +41,14 @@ def main(argv=None):
         label, _, path = item.rpartition("=")
         data = json.loads(Path(path).read_text())
         rows = sorted(data["rows"], key=lambda r: r["rate"])
-        ax.plot([r["strain_rate"] for r in rows], [r["peak_MPa"] for r in rows], "^-",
-                color=f"C{k}", ms=6,
-                label=f"{label} (RMS {data['errors']['law']['rms_percent']:.1f}%)")
+        # a single run (a fixed-pulse comparison) is a point, not a law's curve
+        style, note = ("D", "") if len(rows) == 1 else (
+            "^-", f" (RMS {data['errors']['law']['rms_percent']:.1f}%)")
+        ax.plot([r["strain_rate"] for r in rows], [r["peak_MPa"] for r in rows], style,
+                color=f"C{k}", ms=6, label=label + note)
     ax.set_xlabel("strain rate (1/s)")
     ax.set_ylabel("peak splitting stress (MPa)")
-    ax.set_title("Eq 4.1 run unchanged, and carried to the study's horizon")
+    ax.set_title("Eq 4.1 run unchanged, and carried to the study's horizon", fontsize="medium")
     ax.grid(alpha=0.3)
     # room above the points for the legend
     low, high = ax.get_ylim()
