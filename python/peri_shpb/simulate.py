@@ -69,8 +69,9 @@ DEFAULT_HORIZON_M = 1.2e-3
 # holds 26 partners with all-in/all-out volumes, whose bulk stiffness is 25% above the
 # continuum's (sum |xi| V over the family against pi delta^4); partial volumes and the
 # isotropic correction give the continuum's stiffness at any ratio (doc/study.rst measures
-# it). paper-fine is the paper's horizon at 2.5 spacings (349 000 particles; 3 spacings
-# would be 605 000 and about 120 M bonds): whether the paper's discretisation is converged.
+# it). paper-fine is the paper's horizon at 2.5 spacings (357 161 particles, 19.7 M bonds;
+# 3 spacings would be about 605 000 and 120 M bonds): is the paper's discretisation
+# converged?
 PAPER_DG = "quadrature gauss 3 correction isotropic"
 CONFIGURATIONS = {"paper": dict(horizon=PAPER_HORIZON_M, dg=PAPER_DG),
                   "paper-fine": dict(horizon=PAPER_HORIZON_M, dg=PAPER_DG)}
@@ -332,8 +333,8 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
     measured-data format plus summary.json, the deck, the log and damage dumps. `effects` ({name: value},
     see EFFECTS) plant model extensions; the law of an rate_gc_* effect replaces the
     material's. `horizon` (m; None: 3 spacings; default the resolution's own) and `contact`
-    (CONTACTS) complete the discretisation. A run ends once the splitting stress has fallen below `fail_drop` of its
-    peak (brazil.include's fail_drop)."""
+    (CONTACTS) complete the discretisation. A run ends once the splitting stress has fallen
+    below `fail_drop` of its peak (brazil.include's fail_drop)."""
     dx = spacing(resolution)
     horizon = resolve_horizon(resolution, horizon)
     discretisation_variables(dx, horizon, contact)
@@ -346,8 +347,8 @@ def simulate(rate: float, out: Path, resolution: str = "default", nranks: int = 
     runs_dir = out / "runs"
     history: list[RunResult] = []
     for k in range(max_runs):
-        result = run_once(amp, resolution, rate, runs_dir / f"run{k + 1}", nranks, duration, tmax,
-                          material, quiet, effects, horizon, contact, fail_drop)
+        result = run_once(amp, resolution, rate, runs_dir / f"run{k + 1}", nranks, duration,
+                          tmax, material, quiet, effects, horizon, contact, fail_drop)
         history.append(result)
         got = result.summary["strain_rate_per_s"]
         if not quiet:

@@ -22,6 +22,7 @@ tests go in parallel (one LAMMPS per `ranks` cores).
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 import os
@@ -30,7 +31,6 @@ import shutil
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
-import dataclasses
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
