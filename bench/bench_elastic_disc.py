@@ -21,7 +21,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 from peri_shpb.lammps import run_deck  # noqa: E402
-from peri_shpb.simulate import RESOLUTIONS, reduce_run, resolve_horizon  # noqa: E402
+from peri_shpb.simulate import (RESOLUTION_HORIZON, RESOLUTIONS, reduce_run,  # noqa: E402
+                                resolve_horizon)
 
 THEORY_GPA = 500.0 / (1.0 + 3.0 * 0.25)
 
@@ -39,7 +40,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.resolution:
         args.dx = RESOLUTIONS[args.resolution]
-        args.horizon = resolve_horizon(args.resolution, "resolution")
+        args.horizon = resolve_horizon(args.resolution, RESOLUTION_HORIZON)
     out = args.out or Path(tempfile.mkdtemp(prefix="bench_elastic_"))
     print(f"dx {args.dx * 1e3:.4f} mm, horizon "
           + (f"{args.horizon * 1e3:.4f} mm" if args.horizon else "3 dx"))

@@ -29,8 +29,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 from peri_shpb import study  # noqa: E402
-from peri_shpb.simulate import (PAPER_HORIZON_M, horizon_of, parse_horizon,  # noqa: E402
-                                resolve_horizon)
+from peri_shpb.simulate import PAPER_HORIZON_M, horizon_of, parse_horizon  # noqa: E402
 from peri_shpb.study import (EQ_4_1, Progress, RunCache, error_summary,  # noqa: E402
                              law_predictions, line_through_data)
 
@@ -66,7 +65,7 @@ def main(argv=None):
     tests = study.load_study_tests(study.DEFAULT_DATA, args.rates)
     cache = RunCache(args.out, args.resolution, args.ranks, Progress(False), args.horizon,
                      args.contact, None if args.dg is None else dict(dg=args.dg))
-    horizon = horizon_of(cache.dx, resolve_horizon(args.resolution, args.horizon))
+    horizon = horizon_of(cache.dx, cache.horizon)
     a, b = args.law
     scale = 1.0
     if args.carry_from:
