@@ -43,8 +43,9 @@ from .reduce import ReductionOptions, reduce_test
 from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, fit_extension, minimise,
                         misfit, out_of_reach, relative_scatter_about_line, select_cause)
 from .simulate import (BASELINE_GC, BASELINE_MATERIAL, DEFAULT_CONTACT, EFFECTS,
-                       RESOLUTION_HORIZON, discretisation_tag, discretisation_variables,
-                       resolve_horizon, simulate, simulate_measured, spacing)
+                       RESOLUTION_HORIZON, default_tmax, discretisation_tag,
+                       discretisation_variables, resolve_horizon, run_once, simulate,
+                       simulate_measured, spacing)
 
 # every record, measured or simulated, is reduced with the same low-pass filter
 SMOOTHING_S = 1e-6
@@ -258,9 +259,14 @@ class Simulator:
 
     def __init__(self, out: Path, resolution: str, nranks: int, jobs: int, quiet: bool,
                  horizon: float | None | str = RESOLUTION_HORIZON,
-                 contact: str = DEFAULT_CONTACT, thorough: bool = False):
+                 contact: str = DEFAULT_CONTACT, thorough: bool = False,
+                 surrogate: bool = False):
         # thorough: a summary row's run is tuned to RATE_TOLERANCE and its peak taken as it
-        # is (the long search); its runs live apart, since their features differ
+        # is (the long search); its runs live apart, since their features differ.
+        # surrogate: summary rows are read off a Gaussian process of the runs (surrogate.py)
+        if thorough and surrogate:
+            raise PeriShpbError("--thorough and --surrogate exclude each other: the long "
+                                "search tunes every row, the surrogate tunes none")
         self.thorough = thorough
         horizon = resolve_horizon(resolution, horizon)
         self.root = out / "runs" / (discretisation_tag(resolution, horizon, contact)
@@ -274,7 +280,20 @@ class Simulator:
         self.tuned = {}        # test name -> [(effects, pulse amplitude, strain rate reached)]
         self.rates = {}        # test name -> its target strain rate
         self.sensitivities = {}  # test name -> [(effects, d ln peak / d ln rate measured)]
+        self.surrogate_std = []  # every standard deviation a summary row was read with
         self.started = time.time()
+        self.jobs = jobs
+        self.surfaces = None
+        if surrogate:
+            try:
+                import sklearn  # noqa: F401
+            except ImportError:
+                raise PeriShpbError("--surrogate needs scikit-learn: apt-get install "
+                                    "python3-sklearn (tools/setup.sh installs it)") from None
+            from .surrogate import FamilySurfaces
+            # simulate()'s first guess: about 5 MPa of pulse per 1/s of strain rate
+            self.surfaces = FamilySurfaces(lambda rate: 5e6 * rate)
+            self.load_surrogate_runs()
 
     def directory(self, test: MeasuredTest, effects: dict) -> Path:
         tag = "baseline" if not effects else "_".join(f"{n}-{v:.6g}"
@@ -456,6 +475,94 @@ class Simulator:
             return any(set(e) == set(effects) for runs in self.tuned.values()
                        for e, _, _ in runs)
 
+    # ------------------------------------------------------------ summary rows by surrogate
+
+    def surrogate_root(self) -> Path:
+        return self.root / "surrogate"
+
+    def load_surrogate_runs(self):
+        """The surrogate's runs of an earlier diagnose in the same DIR, as its points."""
+        for result in sorted(self.surrogate_root().glob("*/*/result.json")):
+            try:
+                info = json.loads(result.read_text())
+                self.add_surrogate_point(info)
+            except (OSError, ValueError, KeyError):
+                continue
+            self.reused += 1
+
+    def add_surrogate_point(self, info: dict) -> bool:
+        """The run's point joins its family's surface; False when it says nothing (a rate
+        far from any row's: a cracked gauge)."""
+        if not rate_match.plausible_rate(info["strain_rate_per_s"] or math.nan,
+                                         info["target_strain_rate_per_s"]):
+            return False
+        self.surfaces.add(info["family"], info["z"], info["pulse_amplitude_Pa"],
+                          info["strain_rate_per_s"], info["peak_stress_MPa"] or math.nan)
+        return True
+
+    def surrogate_run(self, test: MeasuredTest, effects: dict, family: str, z: float) -> bool:
+        """One run of a summary row for the surrogate: no tuning, at the pulse the family's
+        pulse law gives for the row's rate; its point joins the family's surface. False when
+        it adds nothing: its rate is implausible, or the same run was made before (the pulse
+        law has not moved since: running it again would give the same)."""
+        amplitude = float(f"{self.surfaces.pulse(family, test.rate, z):.6g}")
+        deck_effects = surrogate_deck_effects(family, z, test.rate, effects)
+        where = self.surrogate_root() / family / (
+            f"{test.rate:g}-{z:.6g}-{amplitude / 1e6:.6g}MPa")
+        if (where / "result.json").exists():
+            return False
+        if where.exists():
+            shutil.rmtree(where)           # an unfinished run
+        duration = 100e-6
+        result = run_once(amplitude, self.resolution, test.rate, where, self.nranks, duration,
+                          default_tmax(duration, test.rate), BASELINE_MATERIAL, True,
+                          deck_effects, **self.discretisation)
+        info = {"family": family, "z": z, "effects": deck_effects, "row": test.name,
+                "target_strain_rate_per_s": test.rate, "pulse_amplitude_Pa": amplitude,
+                "strain_rate_per_s": result.summary["strain_rate_per_s"],
+                "peak_stress_MPa": result.summary["peak_stress_MPa"], "wall_s": result.wall_s}
+        tmp = where / "result.tmp"
+        tmp.write_text(jsonio.dumps(info, indent=2) + "\n")
+        tmp.replace(where / "result.json")      # result.json appears only when complete
+        with self.lock:
+            self.made += 1
+            self.lammps_runs += 1
+        return self.add_surrogate_point(info)
+
+    def evaluate_rows(self, rows: list, effects: dict) -> list:
+        """The peaks of the summary rows under `effects`, read off the family's surface;
+        runs are made (`jobs` at a time) where its standard deviation is above STD_TARGET,
+        at most SURROGATE_RUNS_PER_ROW per row and evaluation."""
+        from .surrogate import STD_TARGET
+
+        coordinates = [surrogate_coordinate(effects, t.rate) for t in rows]
+        family = coordinates[0][0]
+        queries = [(math.log(t.rate), z) for t, (_, z) in zip(rows, coordinates)]
+        runs = [0] * len(rows)
+        done = set()        # rows read as they are: out of runs, or a run that added nothing
+        while True:
+            _, std = self.surfaces.predict(family, queries)
+            if all(s <= STD_TARGET or k in done for k, s in enumerate(std)):
+                break
+            chosen = self.surfaces.claim(family, queries, self.jobs, exclude=done)
+            if not chosen:                 # another search's first run of this family
+                self.surfaces.wait()
+                continue
+            futures = {k: self.pool.submit(self.surrogate_run, rows[k], effects, family,
+                                           queries[k][1]) for k in chosen}
+            try:
+                for k, f in futures.items():
+                    runs[k] += 1
+                    if not f.result() or runs[k] >= SURROGATE_RUNS_PER_ROW:
+                        done.add(k)
+            finally:
+                for k in chosen:
+                    self.surfaces.release(family, queries[k])
+        mean, std = self.surfaces.predict(family, queries)
+        with self.lock:
+            self.surrogate_std.extend(float(s) for s in std)
+        return [np.array([math.exp(m) if math.isfinite(m) else math.nan]) for m in mean]
+
     def evaluate(self, tests: list, effects: dict) -> np.ndarray:
         """Features [test, feature] of every test under `effects`, the runs in parallel; the
         first evaluation of an effect on summary rows runs one row (the middle rate) before
@@ -465,6 +572,13 @@ class Simulator:
         the baseline's pulse per unit rate, rate_gc_linear at 50 J/m^2 per 1/s half)."""
         first = None
         summary = [k for k, t in enumerate(tests) if t.kind == "summary"]
+        if self.surfaces is not None and summary:
+            others = {k: self.pool.submit(self.one, t, effects) for k, t in enumerate(tests)
+                      if t.kind != "summary"}
+            peaks = dict(zip(summary, self.evaluate_rows([tests[k] for k in summary],
+                                                         effects)))
+            return np.array([peaks[k] if k in peaks else others[k].result()
+                             for k in range(len(tests))], dtype=object)
         if effects and len(summary) > 1 and not self.knows(effects):
             first = sorted(summary, key=lambda k: tests[k].rate)[len(summary) // 2]
             leader = self.pool.submit(self.one, tests[first], effects)
@@ -472,6 +586,39 @@ class Simulator:
         futures = [self.pool.submit(self.one, t, effects) if k != first else leader
                    for k, t in enumerate(tests)]
         return np.array([f.result() for f in futures], dtype=object)
+
+
+# a summary row's surrogate makes at most this many runs per row for one evaluation (a run
+# that lands far off its rate, or a cracked gauge, may need another)
+SURROGATE_RUNS_PER_ROW = 3
+# the family of the baseline and of every law of G_c (effects' gc_at_rate)
+GC_FAMILY = "gc"
+
+
+def surrogate_coordinate(effects: dict, rate: float) -> tuple[str, float]:
+    """(family, z) of a summary row at `rate` under `effects` (surrogate.py): a law of G_c
+    and the baseline are the G_c family at ln G_c(rate); any other effect is its own family
+    at its search coordinate."""
+    if not effects:
+        return GC_FAMILY, math.log(BASELINE_GC)
+    if len(effects) != 1:
+        raise PeriShpbError("the surrogate takes one effect at a time, not "
+                            f"{', '.join(sorted(effects))} together")
+    (name, value), = effects.items()
+    effect = EFFECTS[name]
+    if effect.gc_at_rate is not None:
+        return GC_FAMILY, math.log(effect.gc_at_rate(value, rate))
+    return name, effect.search.to_u(value)
+
+
+def surrogate_deck_effects(family: str, z: float, rate: float, effects: dict) -> dict:
+    """The effects a surrogate run of `family` at z plants: for the G_c family, the linear
+    law through G_c = exp(z) at the row's rate (the deck evaluates the law at its rate, so
+    the run is that of a rate-independent G_c); else the effects as given."""
+    if family != GC_FAMILY:
+        return dict(effects)
+    slope = (math.exp(z) - BASELINE_GC) / rate
+    return {} if abs(slope) < 1e-12 else {"rate_gc_linear": slope}
 
 
 def stack(rows) -> np.ndarray:
@@ -645,7 +792,8 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              jobs: int | None = None, effects: list | None = None, max_evaluations: int = 5,
              quiet: bool = False, seed: int = 0,
              horizon: float | None | str = RESOLUTION_HORIZON,
-             contact: str = DEFAULT_CONTACT, thorough: bool = False) -> dict:
+             contact: str = DEFAULT_CONTACT, thorough: bool = False,
+             surrogate: bool = False) -> dict:
     horizon = resolve_horizon(resolution, horizon)
     discretisation_variables(spacing(resolution), horizon, contact)
     names = list(effects or CANDIDATES)
@@ -688,7 +836,8 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     out = Path(out)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     jobs = jobs or max(1, (os.cpu_count() or 1) // nranks)
-    simulator = Simulator(out, resolution, nranks, jobs, quiet, horizon, contact, thorough)
+    simulator = Simulator(out, resolution, nranks, jobs, quiet, horizon, contact, thorough,
+                          surrogate)
 
     say(f"diagnose: {len(tests)} tests ({sum(t.kind == 'waveforms' for t in tests)} with "
         f"waveforms) at resolution {resolution}; {len(names)} extensions; output in {out}")
@@ -722,11 +871,21 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     result = build_report(tests, baseline, chi2_base, fits, evaluations, cause,
                           reason, resolution, noise_note, error_before)
     result["wall_s"] = time.time() - t0
-    result["search"] = ({"thorough": True, "rate_tolerance": rate_match.RATE_TOLERANCE}
-                        if thorough else
-                        {"thorough": False, "rate_tolerance": rate_match.RATE_TOLERANCE,
-                         "rate_accept_with_measured_sensitivity": rate_match.RATE_ACCEPT,
-                         "stops_out_of_reach": True})
+    if thorough:
+        result["search"] = {"thorough": True, "rate_tolerance": rate_match.RATE_TOLERANCE}
+    elif surrogate and summary is not None:
+        from .surrogate import STD_TARGET
+        stds = simulator.surrogate_std
+        result["search"] = {
+            "thorough": False, "surrogate": True, "std_target": STD_TARGET,
+            "largest_std_read": max(stds) if stds else None,
+            "median_std_read": float(np.median(stds)) if stds else None,
+            "points": {f: len(s) for f, s in simulator.surfaces.peaks.items()},
+            "stops_out_of_reach": True}
+    else:
+        result["search"] = {"thorough": False, "rate_tolerance": rate_match.RATE_TOLERANCE,
+                            "rate_accept_with_measured_sensitivity": rate_match.RATE_ACCEPT,
+                            "stops_out_of_reach": True}
     result["runs"] = {"made": simulator.made, "reused": simulator.reused,
                       "lammps_runs": simulator.lammps_runs}
     (out / "report.json").write_text(jsonio.dumps(result, indent=2) + "\n")

@@ -80,6 +80,10 @@ class Effect:
     blind_seed: int
     symbol: str                # the parameter's letter in the docs
     parameter: str             # the parameter in the docs' library table, with its unit
+    # a law of G_c: (value, strain rate) -> G_c (J/m^2) at the rate the deck evaluates it at.
+    # Its runs are then runs of a rate-independent G_c, which diagnose's surrogate shares
+    # with the baseline and the other laws (surrogate.py); None for any other effect
+    gc_at_rate: object = None
 
     def range_text(self) -> str:
         lo, hi = self.search.bounds

@@ -29,4 +29,5 @@ EFFECT = Effect(
                "modulus and the waves before the peak unchanged"),
     blind_ranges=((10.0, 40.0),),
     blind_seed=12,
+    gc_at_rate=lambda a, rate: a * rate + BASELINE_GC,
 )

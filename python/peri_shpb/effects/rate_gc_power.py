@@ -31,4 +31,5 @@ EFFECT = Effect(
                "not be told apart from it"),
     blind_ranges=((0.6, 1.4),),
     blind_seed=13,
+    gc_at_rate=lambda n, rate: BASELINE_GC * (1.0 + (rate / 10.0) ** n),
 )
