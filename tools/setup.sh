@@ -22,7 +22,7 @@ say() { printf '[setup] %s\n' "$*"; }
 # ---------------------------------------------------------------- system packages
 need_pkgs=(cmake ninja-build g++ make libopenmpi-dev openmpi-bin libfftw3-dev libpng-dev
   libjpeg-dev libgtest-dev python3-numpy python3-scipy python3-matplotlib python3-pytest
-  python3-pip python3-setuptools python3-wheel
+  python3-pip python3-setuptools python3-wheel python3-sklearn
   xz-utils curl)
 missing=()
 for p in "${need_pkgs[@]}"; do

@@ -363,6 +363,9 @@ def add_study_command(subparsers):
     parser.add_argument("--diagnose", type=resolution_type, metavar="RESOLUTION",
                         help="then diagnose the same tests at this resolution (bin/peri-shpb "
                              "diagnose, into DIR/diagnosis) and add its result to the report")
+    parser.add_argument("--surrogate", action="store_true",
+                        help="with --diagnose: the diagnosis reads the rows off a Gaussian-"
+                             "process surrogate of the runs (diagnose --surrogate)")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.set_defaults(handler=run_study_command)
 
@@ -372,10 +375,14 @@ def run_study_command(args) -> int:
 
     if args.np < 1 or (args.jobs is not None and args.jobs < 1):
         raise PeriShpbError("--np and --jobs must be at least 1")
+    if args.surrogate and not args.diagnose:
+        raise PeriShpbError("--surrogate chooses how the diagnosis searches: give --diagnose "
+                            "RESOLUTION too")
     study = run_study(StudyOptions(out=args.out, resolution=args.resolution, data=args.data,
                                    rates=args.rates, ranks=args.np, jobs=args.jobs,
                                    quiet=args.quiet, figures=not args.no_figures,
-                                   diagnose=args.diagnose, **discretisation_arguments(args)))
+                                   diagnose=args.diagnose, surrogate=args.surrogate,
+                                   **discretisation_arguments(args)))
     fit = study["fit"]
     print(f"G_dc = ({fit['a_J_m2_s']:.2f} +- {fit['sigma_a']:.2f}) rate + "
           f"({fit['b_J_m2']:.1f} +- {fit['sigma_b']:.1f}) J/m^2; fitted-law peak errors max "
@@ -443,6 +450,11 @@ def add_diagnose_command(subparsers):
                              "within 3%% and its peak taken as it is, and no search stopped "
                              "for being out of reach of significance (about 2-3 times the "
                              "runs)")
+    parser.add_argument("--surrogate", action="store_true",
+                        help="summary rows read off a Gaussian process of the runs, one per "
+                             "family of models, instead of a pulse tuned to each row for "
+                             "every evaluation; runs are made only where its standard "
+                             "deviation exceeds 2%% (doc/peri_shpb_diagnose.rst)")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     parser.add_argument("--jobs", type=int, help="runs at a time (default: cores / ranks)")
     parser.set_defaults(handler=run_diagnose)
@@ -454,6 +466,7 @@ def run_diagnose(args) -> int:
     report = diagnose(args.data, args.out, resolution=args.resolution, nranks=args.np,
                       jobs=args.jobs, effects=args.effects,
                       max_evaluations=args.max_evaluations, thorough=args.thorough,
+                      surrogate=args.surrogate,
                       **discretisation_arguments(args))
     print(f"cause: {report['cause']}; {args.out / 'report.md'}")
     return 0

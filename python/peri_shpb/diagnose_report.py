@@ -153,6 +153,24 @@ def inertia_share_sentence(share: float) -> str:
             f"strain rate.")
 
 
+def search_sentence(result: dict) -> str:
+    """How the rows were simulated and at what cost (report.json's 'search' and 'runs')."""
+    search, runs = result.get("search") or {}, result.get("runs") or {}
+    cost = (f"{runs.get('lammps_runs', 0)} LAMMPS runs ({runs.get('reused', 0)} reused)"
+            if runs else "")
+    if search.get("surrogate"):
+        largest = search.get("largest_std_read")
+        return (f"Summary rows read off a Gaussian-process surrogate of the runs "
+                f"(doc/peri_shpb_diagnose.rst), each with a standard deviation of at most "
+                f"{100 * search['std_target']:.0f}% of its peak"
+                + (f" (largest read: {100 * largest:.2f}%)" if largest is not None else "")
+                + f"; {cost}.")
+    how = ("every summary row's pulse tuned to its rate within "
+           f"{100 * search['rate_tolerance']:.0f}% (the long search)" if search.get("thorough")
+           else "each evaluation of a summary row tuned to its rate")
+    return f"Runs: {how}; {cost}." if search else ""
+
+
 def _pct(entry, key):
     return "-" if entry is None else f"{entry[key]:.1f}%"
 
@@ -165,6 +183,8 @@ def markdown(result: dict, wave_figures=()) -> str:
     share = result.get("inertia_share_of_rate_effect")
     if share is not None:
         lines += [inertia_share_sentence(share), ""]
+    if search_sentence(result):
+        lines += [search_sentence(result), ""]
     lines += ["## Errors before and after", "",
               "| feature | baseline max | baseline RMS | after max | after RMS |",
               "|---|---|---|---|---|"]

@@ -498,6 +498,7 @@ class StudyOptions:
     quiet: bool = False
     figures: bool = True
     diagnose: str | None = None      # resolution of a diagnosis of the data (None: none)
+    surrogate: bool = False          # the diagnosis reads its rows off the surrogate
     horizon: float | None | str = RESOLUTION_HORIZON   # m; None: 3 spacings
     contact: str = DEFAULT_CONTACT              # bar-specimen contact (simulate.CONTACTS)
 
@@ -530,9 +531,10 @@ def diagnose_data(out: Path, tests: list, options: StudyOptions, jobs: int) -> d
     write_summary(data / "tests.csv", [t.rate for t in tests], [t.peak_MPa for t in tests])
     result = diagnose(data, out / "diagnosis", resolution=options.diagnose, nranks=options.ranks,
                       jobs=jobs, quiet=options.quiet, horizon=options.horizon,
-                      contact=options.contact)
+                      contact=options.contact, surrogate=options.surrogate)
     return {key: result[key] for key in ("cause", "parameters", "error_before", "error_after",
-                                         "gain", "inertia_share_of_rate_effect", "resolution")} | {
+                                         "gain", "inertia_share_of_rate_effect", "resolution",
+                                         "search", "runs")} | {
         "reason": result["evidence"]["reason"], "noise": result["evidence"]["noise"],
         "extensions": {n: {k: e[k] for k in ("misfit_baseline", "misfit_fitted",
                                              "scaled_misfit_drop", "heldout_gain",

@@ -605,10 +605,12 @@ def diagnosis_section(d: dict) -> str:
     md = [f"## 8. Diagnosis of the data ({d['resolution']} resolution)", "",
           f"`bin/peri-shpb diagnose` on these tests (summary rows: peaks only) names the cause "
           f"**{d['cause']}**: {d['reason']}. Full report: [{d['report']}]({d['report']}).", ""]
+    from .diagnose_report import inertia_share_sentence, search_sentence
     share = d.get("inertia_share_of_rate_effect")
     if share is not None:
-        from .diagnose_report import inertia_share_sentence
         md += [inertia_share_sentence(share), ""]
+    if search_sentence(d):
+        md += [search_sentence(d), ""]
     rows = []
     for name, p in d["parameters"].items():
         e = d["extensions"][name]
