@@ -794,6 +794,9 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              horizon: float | None | str = RESOLUTION_HORIZON,
              contact: str = DEFAULT_CONTACT, thorough: bool = False,
              surrogate: bool = False) -> dict:
+    if thorough and surrogate:
+        raise PeriShpbError("--thorough and --surrogate exclude each other: the long search "
+                            "tunes every row, the surrogate tunes none")
     horizon = resolve_horizon(resolution, horizon)
     discretisation_variables(spacing(resolution), horizon, contact)
     names = list(effects or CANDIDATES)

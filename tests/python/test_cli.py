@@ -138,7 +138,13 @@ def test_diagnose_and_plant_reject_bad_input_before_running(tmp_path, capsys):
     assert "at least 3" in capsys.readouterr().err
     assert cli.main(["diagnose", str(tmp_path / "missing"), "--out", str(out)]) == 2
     assert "missing" in capsys.readouterr().err
+    assert cli.main(["diagnose", str(data), "--out", str(out), "--thorough",
+                     "--surrogate"]) == 2
+    assert "exclude each other" in capsys.readouterr().err
     assert not out.exists()
+    assert cli.main(["study", "--surrogate", "--out", str(tmp_path / "s")]) == 2
+    assert "give --diagnose" in capsys.readouterr().err
+    assert not (tmp_path / "s").exists()
     assert cli.main(["plant", "--rate", "30", "--noise", "0.5", "--out", str(tmp_path / "p")]) == 2
     assert "--noise" in capsys.readouterr().err
     assert cli.main(["plant", "--rate", "30", "--effect", "bar_dispersion=-3",
