@@ -1,5 +1,6 @@
 # PERI-SHPB: two commands for a new user.
-#   make run    set up everything that is missing, then run the main job
+#   make run    set up everything that is missing, then run the main job (make run
+#               RESOLUTION=default: the study at the default resolution)
 #   make test   set up, then run every test (ctest: C++ unit tests and LAMMPS decks; pytest)
 # the Debian interpreter: it has the python3-numpy/scipy/matplotlib/pytest that
 # tools/setup.sh installs, while the first python3 on PATH may have none of them
@@ -14,8 +15,12 @@ all: setup
 setup:
 	@bash tools/setup.sh
 
+# the study's resolution: quick (0.4 mm, m = 3) for a first run; RESOLUTION=default (0.3 mm,
+# m = 4, where the calibrated G_c has converged to 2-5%) for the study of doc/study.rst
+RESOLUTION ?= quick
+
 run: setup
-	@bin/peri-shpb study --out out/study --diagnose quick
+	@bin/peri-shpb study --out out/study --resolution $(RESOLUTION) --diagnose quick --surrogate
 	@echo "report: out/study/report.md"
 
 test: setup

@@ -563,6 +563,23 @@ class Simulator:
             self.surrogate_std.extend(float(s) for s in std)
         return [np.array([math.exp(m) if math.isfinite(m) else math.nan]) for m in mean]
 
+    def read(self, tests: list, effects: dict) -> np.ndarray:
+        """What evaluate() gave, read again without a new run: summary rows off the
+        surface as it stands now (surrogate), the other tests from their finished runs."""
+        rows = [t for t in tests if t.kind == "summary"]
+        peaks = {}
+        if rows:
+            family = surrogate_coordinate(effects, rows[0].rate)[0]
+            queries = [(math.log(t.rate), surrogate_coordinate(effects, t.rate)[1])
+                       for t in rows]
+            mean, std = self.surfaces.predict(family, queries)
+            with self.lock:
+                self.surrogate_std.extend(float(x) for x in std)
+            peaks = {t.name: np.array([math.exp(m) if math.isfinite(m) else math.nan])
+                     for t, m in zip(rows, mean)}
+        return np.array([peaks[t.name] if t.kind == "summary" else self.one(t, effects)
+                         for t in tests], dtype=object)
+
     def evaluate(self, tests: list, effects: dict) -> np.ndarray:
         """Features [test, feature] of every test under `effects`, the runs in parallel; the
         first evaluation of an effect on summary rows runs one row (the middle rate) before
@@ -869,6 +886,27 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
             f.add_done_callback(lambda _, n=n: left.finished(n))
         for n, f in futures.items():
             fits[n], evaluations[n] = f.result()
+    if simulator.surfaces is not None and summary is not None:
+        # every evaluation read again off the final surfaces: a row read early, from fewer
+        # points, would sit in a misfit profile beside rows read from more (Table 2: the
+        # linear law's misfit 8.0 at a = 94, read early, against 21.2 at 109 read late)
+        simulator.surrogate_std = []
+        baseline = stack(simulator.read(tests, {}))
+        chi2_base = np.array([misfit(baseline[k], measured[k], sigma[k])
+                              for k in range(len(tests))])
+        error_before = feature_errors(tests, baseline)
+        dof = int(np.isfinite(measured).sum()) - 1
+        for n in names:
+            candidate = CANDIDATES[n]
+            evaluations[n] = {u: stack(simulator.read(tests, {n: candidate.to_value(u)}))
+                              for u in evaluations[n]}
+            us = sorted(evaluations[n])
+            stopped = fits[n].stopped
+            fits[n] = fit_extension(n, us, [evaluations[n][u] for u in us], measured, sigma,
+                                    chi2_base, dof=dof)
+            fits[n].stopped = stopped
+        say(f"every evaluation read again off the final surfaces: baseline misfit "
+            f"{chi2_base.sum():.1f}")
     simulator.pool.shutdown()
     cause, reason = select_cause(list(fits.values()))
     result = build_report(tests, baseline, chi2_base, fits, evaluations, cause,

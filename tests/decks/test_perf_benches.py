@@ -121,17 +121,24 @@ def test_boundary_quick_form(tmp_path):
 
 
 def test_diagnose_cost_quick_form():
-    """Two rows of Table 2, the linear rate law, three evaluations: the fast and the thorough
-    search name the same cause with parameters within 10% (issue 15's criterion), and both
-    account for their runs."""
+    """Two rows of Table 2, the linear rate law, three evaluations: the fast search and the
+    surrogate each name the thorough search's cause with a parameter within 10% of its
+    (issue 15's criterion), and every search accounts for its runs."""
     out = bench("bench_diagnose_cost.py", "--rates", "13.48,53.61", "--effects",
                 "rate_gc_linear", "--max-evaluations", "3", timeout=1500)
     runs = {m.group(1): (int(m.group(2)), int(m.group(3))) for m in re.finditer(
-        r"^(fast|thorough)\s*:.*?(\d+) row simulations, (\d+) LAMMPS runs", out, re.M)}
-    assert set(runs) == {"fast", "thorough"}, out
-    for rows, lammps in runs.values():
+        r"^(fast|surrogate|thorough)\s*:.*?(\d+) row simulations, (\d+) LAMMPS runs", out,
+        re.M)}
+    assert set(runs) == {"fast", "surrogate", "thorough"}, out
+    for mode in ("fast", "thorough"):
+        rows, lammps = runs[mode]
         assert rows >= 2 * 3 and lammps >= rows, out     # the baseline and 2+ evaluations
-    assert "same cause: yes" in out, out
-    difference = float(re.search(r"rate_gc_linear\s+fast .* difference\s+([-+0-9.]+)%",
-                                 out).group(1))
-    assert abs(difference) <= 10.0, out
+    # the surrogate's row simulations are its LAMMPS runs, fewer than one per row and
+    # evaluation of the tuned searches
+    rows, lammps = runs["surrogate"]
+    assert rows == lammps and 2 <= lammps < runs["thorough"][1], out
+    for mode in ("fast", "surrogate"):
+        assert f"same cause, {mode}: yes" in out, out
+        difference = float(re.search(rf"rate_gc_linear\s+{mode} .* difference\s+([-+0-9.]+)%",
+                                     out).group(1))
+        assert abs(difference) <= 10.0, out
