@@ -771,15 +771,19 @@ class SearchesLeft:
     search that converges or gives up ends sooner)."""
 
     def __init__(self, names, max_evaluations: int, tests: int, made_before: int,
-                 clock=time.time):
+                 clock=time.time, per_evaluation: bool = False):
+        # per_evaluation: an evaluation costs what the evaluations so far cost on average,
+        # not a run of every test (the surrogate runs only where it is uncertain)
         self.max_evaluations, self.tests, self.made_before = max_evaluations, tests, made_before
         self.left = {n: max_evaluations for n in names}
         self.clock, self.start = clock, clock()
         self.lock = threading.Lock()
+        self.per_evaluation, self.reports = per_evaluation, 0
 
     def evaluated(self, name: str, count: int):
         with self.lock:
             self.left[name] = min(self.left[name], max(self.max_evaluations - count, 0))
+            self.reports += 1
 
     def finished(self, name: str):
         with self.lock:
@@ -798,11 +802,25 @@ class SearchesLeft:
         return self.runs_left() / (done / elapsed)
 
     def describe(self, made: int) -> str:
+        if self.per_evaluation:
+            return self.describe_per_evaluation(made)
         seconds = self.seconds_left(made)
         if seconds is None:
             return ""
         return (f"; at most {self.runs_left()} test runs left, about "
                 f"{seconds / 60:.0f} min at this pace")
+
+    def describe_per_evaluation(self, made: int) -> str:
+        done = made - self.made_before
+        elapsed = self.clock() - self.start
+        with self.lock:
+            evaluations, reports = sum(self.left.values()), self.reports
+        if done <= 0 or elapsed <= 0 or reports == 0:
+            return ""
+        per = done / reports
+        seconds = evaluations * per / (done / elapsed)
+        return (f"; at most {evaluations} evaluations left, {per:.1f} LAMMPS runs each so "
+                f"far: about {seconds / 60:.0f} min at this pace")
 
 
 def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
@@ -869,7 +887,8 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     say(f"baseline: misfit {chi2_base.sum():.1f} over {int(np.isfinite(measured).sum())} "
         f"features; peak error {error_before['peak_stress_MPa']['rms_percent']:.1f}% RMS")
 
-    left = SearchesLeft(names, max_evaluations, len(tests), simulator.made)
+    left = SearchesLeft(names, max_evaluations, len(tests), simulator.made,
+                        per_evaluation=simulator.surfaces is not None)
 
     def report(candidate, value, total, count):
         left.evaluated(candidate.name, count)

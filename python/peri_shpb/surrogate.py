@@ -32,9 +32,14 @@ import numpy as np
 # about the scatter of runs of one model (1.44%, doc/peri_shpb_diagnose.rst), a quarter of
 # Table 2's 7.6% noise
 STD_TARGET = 0.02
-# below this many points the kernel keeps its prior hyperparameters (an optimiser over a
-# handful of points picks any length scale); from it on they are fitted within bounds
+# below this many points, or this many distinct values of z, the kernel keeps its prior
+# hyperparameters; from then on they are fitted within bounds. An optimiser over a handful
+# of points picks any length scale, and over points at one z it shrinks the trend that no
+# point constrains along z: Table 2's first make run read the modulus at 1 637, 1 810 and
+# 2 000 GPa off the runs at 1 810 alone as one misfit (722.2), with standard deviations
+# under 2%
 FIT_FROM = 6
+FIT_FROM_DISTINCT_Z = 3
 # prior hyperparameters, in ln units: slopes of order one (the trend), departures from the
 # trend of 0.3, over length scales of one in ln rate and in z, and the measured scatter
 TREND_VARIANCE = 1.0
@@ -95,7 +100,8 @@ class Surface:
             y = np.array([p.y for p in self.points])
             self._centre = x.mean(axis=0)
             self._offset = float(y.mean())
-            fitted = len(self.points) >= FIT_FROM
+            fitted = (len(self.points) >= FIT_FROM and
+                      len({round(p.z, 6) for p in self.points}) >= FIT_FROM_DISTINCT_Z)
             gp = GaussianProcessRegressor(kernel(fitted=fitted), normalize_y=False,
                                           optimizer="fmin_l_bfgs_b" if fitted else None,
                                           n_restarts_optimizer=2 if fitted else 0,

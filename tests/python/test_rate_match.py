@@ -288,3 +288,17 @@ def test_the_thorough_search_takes_the_tuned_peak_as_it_is(monkeypatch, tmp_path
         assert sim.directory(row(30.0), {}).parts[-3].endswith("-thorough")
     finally:
         sim.pool.shutdown()
+
+
+def test_the_surrogate_estimate_prices_an_evaluation_at_its_runs_so_far():
+    now = [100.0]
+    left = SearchesLeft(["a", "b"], 5, 8, made_before=6, clock=lambda: now[0],
+                        per_evaluation=True)
+    assert left.describe(6) == ""
+    now[0] = 160.0
+    left.evaluated("a", 1)
+    left.evaluated("b", 1)
+    # 12 runs in 60 s over 2 evaluations: 6 runs each; 8 evaluations left, 48 runs, 240 s
+    text = left.describe(6 + 12)
+    assert "at most 8 evaluations left, 6.0 LAMMPS runs each so far: about 4 min" in text
+

@@ -39,6 +39,18 @@ def test_the_surface_interpolates_a_smooth_function_within_its_scatter():
     assert far[0] > 2 * STD_TARGET
 
 
+def test_points_at_one_z_do_not_claim_to_know_the_slope_along_z():
+    """Runs of one effect value at many rates say nothing of how the peak moves with the
+    value: a read at a value 10% away must stay uncertain (and so get its runs)."""
+    surface = Surface()
+    for rate in (13.48, 17.91, 24.47, 29.96, 35.17, 45.17, 53.61):
+        surface.add(Point(math.log(rate), math.log(1810.0),
+                          math.log(fake_peak(rate, 43.8) * 1.8)))
+    _, here = surface.predict([math.log(30.0)], [math.log(1810.0)])
+    _, away = surface.predict([math.log(30.0)], [math.log(1637.0)])
+    assert here[0] < STD_TARGET < away[0]
+
+
 def test_points_that_are_not_finite_are_not_points():
     surface = Surface()
     surface.add(Point(math.nan, 1.0, 1.0))
