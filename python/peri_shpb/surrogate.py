@@ -47,6 +47,12 @@ SMOOTH_VARIANCE = 0.3 ** 2
 LENGTH_SCALE = 1.0
 NOISE_VARIANCE = 0.0144 ** 2
 NOISE_BOUNDS = (0.004 ** 2, 0.05 ** 2)
+# a read sees the points within this distance in z of its queries only: one stationary
+# kernel over a whole family is a compromise between regimes (the baseline's weak disc,
+# whose rate saturates, and discs 100 times tougher). Table 2's G_c family, every run left
+# out in turn and predicted from the others (z > 6): all points, median error 3.4% against
+# a median standard deviation of 1.7%; within 1.0, 1.7% against 1.3%
+LOCAL_WINDOW = 1.0
 
 
 @dataclass(frozen=True)
@@ -124,6 +130,15 @@ class Surface:
         std = np.sqrt(np.clip(np.diag(cov) - noise, 0.0, None))
         return mean + self._offset, std
 
+    def local(self, z_low: float, z_high: float) -> "Surface":
+        """The surface of the points with z in [z_low, z_high] (itself when that is all)."""
+        inside = [p for p in self.points if z_low <= p.z <= z_high]
+        if len(inside) == len(self.points):
+            return self
+        copy = Surface()
+        copy.points = inside
+        return copy
+
     def with_pending(self, pending: list[tuple[float, float]]) -> "Surface":
         """A copy that pretends the runs at `pending` (ln rate, z) gave the predicted mean:
         where their outcome will cut the uncertainty (kriging believer), so that runs made
@@ -172,6 +187,7 @@ class FamilySurfaces:
         self.pending: dict[str, list] = {}
         self.lock = threading.RLock()
         self.released = threading.Condition(self.lock)
+        self._local = {}
 
     def add(self, family: str, z: float, amplitude: float, rate: float, peak: float):
         """A run of `family` at z: its pulse (Pa), the strain rate and peak it reached."""
@@ -186,11 +202,24 @@ class FamilySurfaces:
             self.pulses.setdefault(family, Surface()).add(Point(lr, z, excess))
             self.pooled.add(Point(lr, 0.0, excess))
 
+    def surface(self, family: str, queries: list) -> Surface:
+        """The family's surface over the points within LOCAL_WINDOW of the queries' z
+        (fitted once per set of points)."""
+        z = [q[1] for q in queries]
+        full = self.peaks.get(family, Surface())
+        key = (family, round(min(z), 9), round(max(z), 9), len(full))
+        cached = self._local.get(key)
+        if cached is None:
+            cached = full.local(min(z) - LOCAL_WINDOW, max(z) + LOCAL_WINDOW)
+            self._local = {k: v for k, v in self._local.items() if k[3] == len(full)
+                           or k[0] != family}
+            self._local[key] = cached
+        return cached
+
     def predict(self, family: str, queries: list) -> tuple[np.ndarray, np.ndarray]:
         with self.lock:
-            surface = self.peaks.get(family, Surface())
             lr, zz = np.array(queries).T
-            return surface.predict(lr, zz)
+            return self.surface(family, queries).predict(lr, zz)
 
     def pulse(self, family: str, rate: float, z: float) -> float:
         """The pulse amplitude (Pa) predicted to reach `rate` in `family` at z."""
@@ -208,7 +237,7 @@ class FamilySurfaces:
         """Indices of the queries to run now (choose_runs; none of `exclude`), marked
         pending until release()."""
         with self.lock:
-            surface = self.peaks.get(family, Surface())
+            surface = self.surface(family, queries)
             pending = self.pending.setdefault(family, [])
             if not len(surface):
                 # nothing known: the middle query first, alone, so that the others start
