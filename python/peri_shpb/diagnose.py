@@ -254,6 +254,12 @@ def interpolate(points: list, u: float) -> float:
     return y0 + t * (y1 - y0)
 
 
+def check_search(thorough: bool, surrogate: bool):
+    if thorough and surrogate:
+        raise PeriShpbError("--thorough and --surrogate exclude each other: the long search "
+                            "tunes every row, the surrogate tunes none")
+
+
 class Simulator:
     """Runs (and caches in DIR/runs) the simulation of a test for a set of effects."""
 
@@ -264,9 +270,7 @@ class Simulator:
         # thorough: a summary row's run is tuned to RATE_TOLERANCE and its peak taken as it
         # is (the long search); its runs live apart, since their features differ.
         # surrogate: summary rows are read off a Gaussian process of the runs (surrogate.py)
-        if thorough and surrogate:
-            raise PeriShpbError("--thorough and --surrogate exclude each other: the long "
-                                "search tunes every row, the surrogate tunes none")
+        check_search(thorough, surrogate)
         self.thorough = thorough
         horizon = resolve_horizon(resolution, horizon)
         self.root = out / "runs" / (discretisation_tag(resolution, horizon, contact)
@@ -535,9 +539,7 @@ class Simulator:
         at most SURROGATE_RUNS_PER_ROW per row and evaluation."""
         from .surrogate import STD_TARGET
 
-        coordinates = [surrogate_coordinate(effects, t.rate) for t in rows]
-        family = coordinates[0][0]
-        queries = [(math.log(t.rate), z) for t, (_, z) in zip(rows, coordinates)]
+        family, queries = row_queries(rows, effects)
         runs = [0] * len(rows)
         done = set()        # rows read as they are: out of runs, or a run that added nothing
         while True:
@@ -558,25 +560,22 @@ class Simulator:
             finally:
                 for k in chosen:
                     self.surfaces.release(family, queries[k])
+        return self.read_rows(rows, effects)
+
+    def read_rows(self, rows: list, effects: dict) -> list:
+        """The summary rows' peaks off the surface as it stands, no run made; the standard
+        deviations read are noted for the report."""
+        family, queries = row_queries(rows, effects)
         mean, std = self.surfaces.predict(family, queries)
         with self.lock:
-            self.surrogate_std.extend(float(s) for s in std)
+            self.surrogate_std.extend(float(x) for x in std)
         return [np.array([math.exp(m) if math.isfinite(m) else math.nan]) for m in mean]
 
     def read(self, tests: list, effects: dict) -> np.ndarray:
         """What evaluate() gave, read again without a new run: summary rows off the
         surface as it stands now (surrogate), the other tests from their finished runs."""
         rows = [t for t in tests if t.kind == "summary"]
-        peaks = {}
-        if rows:
-            family = surrogate_coordinate(effects, rows[0].rate)[0]
-            queries = [(math.log(t.rate), surrogate_coordinate(effects, t.rate)[1])
-                       for t in rows]
-            mean, std = self.surfaces.predict(family, queries)
-            with self.lock:
-                self.surrogate_std.extend(float(x) for x in std)
-            peaks = {t.name: np.array([math.exp(m) if math.isfinite(m) else math.nan])
-                     for t, m in zip(rows, mean)}
+        peaks = dict(zip((t.name for t in rows), self.read_rows(rows, effects))) if rows else {}
         return np.array([peaks[t.name] if t.kind == "summary" else self.one(t, effects)
                          for t in tests], dtype=object)
 
@@ -628,6 +627,12 @@ def surrogate_coordinate(effects: dict, rate: float) -> tuple[str, float]:
     return name, effect.search.to_u(value)
 
 
+def row_queries(rows: list, effects: dict) -> tuple[str, list]:
+    """The family of `effects` and each row's (ln rate, z) in it."""
+    coordinates = [surrogate_coordinate(effects, t.rate) for t in rows]
+    return coordinates[0][0], [(math.log(t.rate), z) for t, (_, z) in zip(rows, coordinates)]
+
+
 def surrogate_deck_effects(family: str, z: float, rate: float, effects: dict) -> dict:
     """The effects a surrogate run of `family` at z plants: for the G_c family, the linear
     law through G_c = exp(z) at the row's rate (the deck evaluates the law at its rate, so
@@ -636,6 +641,15 @@ def surrogate_deck_effects(family: str, z: float, rate: float, effects: dict) ->
         return dict(effects)
     slope = (math.exp(z) - BASELINE_GC) / rate
     return {} if abs(slope) < 1e-12 else {"rate_gc_linear": slope}
+
+
+def misfits_per_test(features: np.ndarray, measured: np.ndarray, sigma: np.ndarray):
+    """chi^2 of each test's features [test, feature]."""
+    return np.array([misfit(features[k], measured[k], sigma[k]) for k in range(len(features))])
+
+
+def degrees_of_freedom(measured: np.ndarray) -> int:
+    return int(np.isfinite(measured).sum()) - 1
 
 
 def stack(rows) -> np.ndarray:
@@ -690,7 +704,7 @@ def search(candidate: Search, tests: list, baseline: np.ndarray, measured, sigma
             return list(pool.map(evaluate, us))
 
     base_total = float(np.sum(chi2_baseline))
-    dof = int(np.isfinite(measured).sum()) - 1
+    dof = degrees_of_freedom(measured)
 
     def give_up(totals):
         best = min(totals, key=totals.get)
@@ -829,9 +843,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              horizon: float | None | str = RESOLUTION_HORIZON,
              contact: str = DEFAULT_CONTACT, thorough: bool = False,
              surrogate: bool = False) -> dict:
-    if thorough and surrogate:
-        raise PeriShpbError("--thorough and --surrogate exclude each other: the long search "
-                            "tunes every row, the surrogate tunes none")
+    check_search(thorough, surrogate)
     horizon = resolve_horizon(resolution, horizon)
     discretisation_variables(spacing(resolution), horizon, contact)
     names = list(effects or CANDIDATES)
@@ -882,7 +894,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     measured = stack([t.values for t in tests])
     sigma = stack([t.sigma for t in tests])
     baseline = stack(simulator.evaluate(tests, {}))
-    chi2_base = np.array([misfit(baseline[k], measured[k], sigma[k]) for k in range(len(tests))])
+    chi2_base = misfits_per_test(baseline, measured, sigma)
     error_before = feature_errors(tests, baseline)
     say(f"baseline: misfit {chi2_base.sum():.1f} over {int(np.isfinite(measured).sum())} "
         f"features; peak error {error_before['peak_stress_MPa']['rms_percent']:.1f}% RMS")
@@ -911,10 +923,9 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
         # linear law's misfit 8.0 at a = 94, read early, against 21.2 at 109 read late)
         simulator.surrogate_std = []
         baseline = stack(simulator.read(tests, {}))
-        chi2_base = np.array([misfit(baseline[k], measured[k], sigma[k])
-                              for k in range(len(tests))])
+        chi2_base = misfits_per_test(baseline, measured, sigma)
         error_before = feature_errors(tests, baseline)
-        dof = int(np.isfinite(measured).sum()) - 1
+        dof = degrees_of_freedom(measured)
         for n in names:
             candidate = CANDIDATES[n]
             evaluations[n] = {u: stack(simulator.read(tests, {n: candidate.to_value(u)}))

@@ -63,7 +63,7 @@ class Point:
     y: float
 
 
-def kernel(length_scales=(LENGTH_SCALE, LENGTH_SCALE), fitted: bool = False):
+def kernel(fitted: bool = False):
     """Linear trend + RBF + white noise (sklearn), with the prior hyperparameters; `fitted`:
     free within bounds, else held."""
     from sklearn.gaussian_process.kernels import RBF, ConstantKernel, DotProduct, WhiteKernel
@@ -72,7 +72,7 @@ def kernel(length_scales=(LENGTH_SCALE, LENGTH_SCALE), fitted: bool = False):
     return (ConstantKernel(TREND_VARIANCE, (1e-2, 1e2) if fitted else fixed)
             * DotProduct(1.0, (1e-2, 1e2) if fitted else fixed)
             + ConstantKernel(SMOOTH_VARIANCE, (1e-4, 1.0) if fitted else fixed)
-            * RBF(list(length_scales), (0.2, 20.0) if fitted else fixed)
+            * RBF([LENGTH_SCALE, LENGTH_SCALE], (0.2, 20.0) if fitted else fixed)
             + WhiteKernel(NOISE_VARIANCE, NOISE_BOUNDS if fitted else fixed))
 
 
@@ -124,10 +124,10 @@ class Surface:
         model = self.model()
         if model is None:
             return np.full(ln_rate.size, math.nan), np.full(ln_rate.size, math.inf)
-        mean, cov = model.predict(self._inputs(ln_rate, z), return_cov=True)
+        mean, total = model.predict(self._inputs(ln_rate, z), return_std=True)
         # the white kernel is the scatter of single runs, not the surface's uncertainty
         noise = model.kernel_.k2.noise_level
-        std = np.sqrt(np.clip(np.diag(cov) - noise, 0.0, None))
+        std = np.sqrt(np.clip(total ** 2 - noise, 0.0, None))
         return mean + self._offset, std
 
     def local(self, z_low: float, z_high: float) -> "Surface":
