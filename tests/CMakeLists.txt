@@ -22,9 +22,10 @@ set(PYTHON_EXE /usr/bin/python3)
 file(GLOB DECK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_*.py)
 # the blind diagnoses take minutes each: one ctest entry per case, so that they run in
 # parallel and each has its own time limit; the cases are the null one and one per effect of
-# the registry (python/peri_shpb/effects), read from it, so a new effect gets its entry
+# the registry (python/peri_shpb/effects) and its two-effect BLIND_PAIRS, read from it, so a
+# new effect gets its entry
 execute_process(
-  COMMAND ${PYTHON_EXE} -c "import sys; sys.path.insert(0, sys.argv[1]); from peri_shpb.effects import EFFECTS; print(';'.join(['null', *EFFECTS]), end='')" ${PROJECT_SOURCE_DIR}/python
+  COMMAND ${PYTHON_EXE} -c "import sys; sys.path.insert(0, sys.argv[1]); from peri_shpb.effects import BLIND_PAIRS, EFFECTS; print(';'.join(['null', *EFFECTS, *BLIND_PAIRS]), end='')" ${PROJECT_SOURCE_DIR}/python
   OUTPUT_VARIABLE DIAGNOSE_BLIND_CASES RESULT_VARIABLE blind_rc ERROR_VARIABLE blind_err)
 if(NOT blind_rc EQUAL 0)
   message(FATAL_ERROR "could not read the effect registry with ${PYTHON_EXE}: ${blind_err}")

@@ -455,6 +455,10 @@ def add_diagnose_command(subparsers):
                              "family of models, instead of a pulse tuned to each row for "
                              "every evaluation; runs are made only where its standard "
                              "deviation exceeds 2%% (doc/peri_shpb_diagnose.rst)")
+    parser.add_argument("--max-causes", type=int, default=2, choices=(1, 2), metavar="N",
+                        help="2 (the default): after the first cause, every other extension "
+                             "is searched beside it for a second significant one, and the "
+                             "two are fitted jointly; 1: the first cause only")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     parser.add_argument("--jobs", type=int, help="runs at a time (default: cores / ranks)")
     parser.set_defaults(handler=run_diagnose)
@@ -466,9 +470,10 @@ def run_diagnose(args) -> int:
     report = diagnose(args.data, args.out, resolution=args.resolution, nranks=args.np,
                       jobs=args.jobs, effects=args.effects,
                       max_evaluations=args.max_evaluations, thorough=args.thorough,
-                      surrogate=args.surrogate,
+                      surrogate=args.surrogate, max_causes=args.max_causes,
                       **discretisation_arguments(args))
-    print(f"cause: {report['cause']}; {args.out / 'report.md'}")
+    causes = " and ".join(report["causes"]) or "none"
+    print(f"cause: {report['cause']} (causes: {causes}); {args.out / 'report.md'}")
     return 0
 
 

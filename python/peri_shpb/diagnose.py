@@ -28,7 +28,7 @@ import shutil
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -36,11 +36,12 @@ import numpy as np
 from . import jsonio, rate_match
 from .compare import max_rms_percent
 from .data import check_summary_rates, load_test, test_set_contents
-from .effects import Discrepancy, Search
+from .effects import Discrepancy, Search, clash
 from .errors import PeriShpbError, ReductionError
 from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
-from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, fit_extension, minimise,
+from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, FirstOrderRefit, fit_extension,
+                        minimise,
                         misfit, out_of_reach, relative_scatter_about_line, select_cause)
 from .simulate import (BASELINE_GC, BASELINE_MATERIAL, DEFAULT_CONTACT, EFFECTS,
                        RESOLUTION_HORIZON, default_tmax, discretisation_tag,
@@ -614,17 +615,21 @@ GC_FAMILY = "gc"
 def surrogate_coordinate(effects: dict, rate: float) -> tuple[str, float]:
     """(family, z) of a summary row at `rate` under `effects` (surrogate.py): a law of G_c
     and the baseline are the G_c family at ln G_c(rate); any other effect is its own family
-    at its search coordinate."""
+    at its search coordinate. With several effects, the last one is the coordinate and the
+    others are held (a second cause searched beside the first): each held value makes a
+    family of its own, named after it."""
     if not effects:
         return GC_FAMILY, math.log(BASELINE_GC)
-    if len(effects) != 1:
-        raise PeriShpbError("the surrogate takes one effect at a time, not "
-                            f"{', '.join(sorted(effects))} together")
-    (name, value), = effects.items()
+    why = clash(effects)
+    if why:
+        raise PeriShpbError(f"the surrogate cannot run {why}")
+    *held, (name, value) = effects.items()
     effect = EFFECTS[name]
     if effect.gc_at_rate is not None:
-        return GC_FAMILY, math.log(effect.gc_at_rate(value, rate))
-    return name, effect.search.to_u(value)
+        family, z = GC_FAMILY, math.log(effect.gc_at_rate(value, rate))
+    else:
+        family, z = name, effect.search.to_u(value)
+    return family + "".join(f"@{n}={v:.6g}" for n, v in sorted(held)), z
 
 
 def row_queries(rows: list, effects: dict) -> tuple[str, list]:
@@ -636,11 +641,15 @@ def row_queries(rows: list, effects: dict) -> tuple[str, list]:
 def surrogate_deck_effects(family: str, z: float, rate: float, effects: dict) -> dict:
     """The effects a surrogate run of `family` at z plants: for the G_c family, the linear
     law through G_c = exp(z) at the row's rate (the deck evaluates the law at its rate, so
-    the run is that of a rate-independent G_c); else the effects as given."""
-    if family != GC_FAMILY:
+    the run is that of a rate-independent G_c) beside the held effects that are not laws of
+    G_c; else the effects as given."""
+    if family.split("@")[0] != GC_FAMILY:
         return dict(effects)
+    deck = {n: v for n, v in effects.items() if EFFECTS[n].gc_at_rate is None}
     slope = (math.exp(z) - BASELINE_GC) / rate
-    return {} if abs(slope) < 1e-12 else {"rate_gc_linear": slope}
+    if abs(slope) >= 1e-12:
+        deck["rate_gc_linear"] = slope
+    return deck
 
 
 def misfits_per_test(features: np.ndarray, measured: np.ndarray, sigma: np.ndarray):
@@ -684,14 +693,32 @@ def safe_start(candidate: Search, value: float) -> float:
 
 def search(candidate: Search, tests: list, baseline: np.ndarray, measured, sigma,
            chi2_baseline: np.ndarray, simulator: Simulator, max_evaluations: int,
-           report, stop_out_of_reach: bool = True) -> tuple[ExtensionFit, dict]:
-    u0 = candidate.to_u(safe_start(candidate, start_value(candidate.name, tests, baseline)))
+           report, stop_out_of_reach: bool = True, held: dict | None = None,
+           start: float | None = None, step: float | None = None,
+           refit: FirstOrderRefit | None = None, polish: bool = False
+           ) -> tuple[ExtensionFit, dict]:
+    """One effect's one-parameter search. `baseline` is the model it extends: the baseline
+    model, or the baseline with the effects `held` at fixed values (a second cause searched
+    beside the first, a joint fit's turn). `start` (parameter units) and `step` (coordinate)
+    replace the start rule and the registry's step (a joint fit's next turn). With `refit`,
+    every evaluation's features are those of the held cause re-fitted to first order.
+    `polish`: a minimisation only (a joint fit's turn, from a model already significant),
+    which no rule of significance or of the baseline's end stops early."""
+    held = dict(held or {})
+    if start is None:
+        start = start_value(candidate.name, tests, baseline)
+    u0 = candidate.to_u(safe_start(candidate, start))
+    step = step or candidate.step
     evaluated = {}                 # u -> features [test, feature]
+    shifts = {}                    # u -> the held cause's first-order shift (refit)
     lock = threading.Lock()
 
     def evaluate(u):
         value = candidate.to_value(u)
-        feats = stack(simulator.evaluate(tests, {candidate.name: value}))
+        # the searched effect last: the surrogate's coordinate (surrogate_coordinate)
+        feats = stack(simulator.evaluate(tests, {**held, candidate.name: value}))
+        if refit is not None:
+            feats, shifts[u] = refit.apply(feats)
         total = sum(misfit(feats[k], measured[k], sigma[k]) for k in range(len(tests)))
         with lock:
             evaluated[u] = feats
@@ -707,6 +734,8 @@ def search(candidate: Search, tests: list, baseline: np.ndarray, measured, sigma
     dof = degrees_of_freedom(measured)
 
     def give_up(totals):
+        if polish:
+            return None
         best = min(totals, key=totals.get)
         if min(totals) < best < max(totals) and \
                 totals[best] > 2 * base_total + SIGNIFICANT_DELTA_CHI2:
@@ -719,13 +748,118 @@ def search(candidate: Search, tests: list, baseline: np.ndarray, measured, sigma
             return None
         return out_of_reach(totals, base_total, dof, max_evaluations - len(totals))
 
-    _, stopped = minimise(evaluate_many, u0, candidate.step, candidate.u_bounds,
+    _, stopped = minimise(evaluate_many, u0, step, candidate.u_bounds,
                           max_evaluations, tolerance=0.02, give_up=give_up)
     us = sorted(evaluated)
     fit = fit_extension(candidate.name, us, [evaluated[u] for u in us], measured, sigma,
                         chi2_baseline, dof=dof)
-    fit.stopped = stopped
+    fit.stopped, fit.held_shift = stopped, shifts
     return fit, evaluated
+
+
+# --------------------------------------------------------------------------- causes
+
+# a joint fit of two causes turns between them (each searched with the other held) until a
+# turn moves its parameter by less than this in its coordinate, at most JOINT_TURNS turns
+JOINT_TOLERANCE = 0.02
+JOINT_TURNS = 3
+
+
+@dataclass
+class Stage:
+    """The searches of one stage of a diagnosis: each effect of `held` searched beside the
+    effects held with it, against the model `reference_effects` (misfit per test
+    chi2_reference)."""
+    label: str
+    held: dict                # searched name -> the effects held beside it
+    reference_effects: dict
+    fits: dict
+    evaluations: dict         # name -> {u: features [test, feature]}
+    chi2_reference: np.ndarray
+    refit: FirstOrderRefit | None = None         # the held cause re-fitted to first order
+    stds: list = field(default_factory=list)    # the surrogate's reads, for the report
+
+
+@dataclass
+class FurtherCauses:
+    """After the first cause: the search for a second (each other effect beside the first,
+    held at its fit) and, when one is significant, the joint fit of the two."""
+    first: str
+    second_stage: Stage | None
+    second: str
+    reason: str
+    turns: list = field(default_factory=list)   # the joint fit's stages, one effect each
+    stopped: str = ""
+
+    @property
+    def causes(self) -> list:
+        return [self.first] + ([self.second] if self.second != "none" else [])
+
+    def last_turn(self, name: str) -> Stage | None:
+        return next((t for t in reversed(self.turns) if name in t.fits), None)
+
+    @property
+    def stages(self) -> list:
+        return [s for s in [self.second_stage, *self.turns] if s is not None]
+
+
+def evaluated_value(stage: Stage, name: str) -> float:
+    """The value of the stage's best evaluation of `name`: held there, its runs are real."""
+    return CANDIDATES[name].to_value(stage.fits[name].best_u)
+
+
+def further_causes(cause: str, names: list, first: Stage, run_stage, say, measured=None,
+                   sigma=None, turns: int = JOINT_TURNS) -> FurtherCauses:
+    """A second cause: every other effect that can act beside `cause` is searched with
+    `cause` held at its best evaluation and re-fitted to first order at each evaluation
+    (selection.FirstOrderRefit, from the first stage's runs), against that model; the
+    significance rule of the first stage picks one or none. Then the two are fitted jointly
+    by turns with real runs, each searched with the other held at its latest value, from its
+    latest value with half the registry's step, until a turn moves its parameter by less
+    than JOINT_TOLERANCE (the other was fitted at that value already) or `turns` turns are
+    made. The first turn starts the first cause where the first-order re-fit put it."""
+    others = [n for n in names if n != cause and clash([n, cause]) is None]
+    if not others:
+        return FurtherCauses(cause, None, "none", f"no other extension can act beside {cause}")
+    held = {cause: evaluated_value(first, cause)}
+    us = sorted(first.evaluations[cause])
+    refit = FirstOrderRefit(us, [first.evaluations[cause][u] for u in us],
+                            first.fits[cause].best_u, measured, sigma)
+    say(f"second cause: {', '.join(others)}, each searched with {cause} held at "
+        f"{held[cause]:.4g} {EFFECTS[cause].unit}, re-fitted to first order")
+    second_stage = run_stage("second cause", others, lambda n: dict(held), dict(held),
+                             refit=refit)
+    second, reason = select_cause(list(second_stage.fits.values()))
+    further = FurtherCauses(cause, second_stage, second, reason)
+    if second == "none":
+        return further
+    fit = second_stage.fits[second]
+    shift = fit.held_shift.get(fit.best_u, 0.0)
+    candidate = CANDIDATES[cause]
+    values = {cause: candidate.to_value(candidate.to_u(held[cause]) + shift),
+              second: evaluated_value(second_stage, second)}
+    say(f"joint fit of {cause} and {second}, from {values[cause]:.4g} and "
+        f"{values[second]:.4g}")
+    order = [cause, second]
+    for turn in range(turns):
+        name = order[turn % 2]
+        other = order[(turn + 1) % 2]
+        candidate = CANDIDATES[name]
+        stage = run_stage(f"joint fit, turn {turn + 1}", [name],
+                          lambda n, other=other: {other: values[other]},
+                          {other: values[other], name: values[name]},
+                          starts={name: values[name]}, steps={name: candidate.step / 2},
+                          polish=True)
+        further.turns.append(stage)
+        moved = abs(stage.fits[name].best_u - candidate.to_u(values[name]))
+        values[name] = evaluated_value(stage, name)
+        if moved < JOINT_TOLERANCE:
+            further.stopped = (f"converged after {turn + 1} turn(s): {name} moved by "
+                               f"{moved:.3g} < {JOINT_TOLERANCE} in its coordinate")
+            break
+    else:
+        further.stopped = f"{turns} turns, the last still moving"
+    return further
 
 
 # --------------------------------------------------------------------------- errors
@@ -842,8 +976,10 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              quiet: bool = False, seed: int = 0,
              horizon: float | None | str = RESOLUTION_HORIZON,
              contact: str = DEFAULT_CONTACT, thorough: bool = False,
-             surrogate: bool = False) -> dict:
+             surrogate: bool = False, max_causes: int = 2) -> dict:
     check_search(thorough, surrogate)
+    if max_causes not in (1, 2):
+        raise PeriShpbError(f"--max-causes must be 1 or 2, not {max_causes}")
     horizon = resolve_horizon(resolution, horizon)
     discretisation_variables(spacing(resolution), horizon, contact)
     names = list(effects or CANDIDATES)
@@ -899,54 +1035,99 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     say(f"baseline: misfit {chi2_base.sum():.1f} over {int(np.isfinite(measured).sum())} "
         f"features; peak error {error_before['peak_stress_MPa']['rms_percent']:.1f}% RMS")
 
-    left = SearchesLeft(names, max_evaluations, len(tests), simulator.made,
-                        per_evaluation=simulator.surfaces is not None)
+    dof = degrees_of_freedom(measured)
 
-    def report(candidate, value, total, count):
-        left.evaluated(candidate.name, count)
-        say(f"  {candidate.name} = {value:.4g} {EFFECTS[candidate.name].unit}: misfit "
-            f"{total:.1f} (baseline {chi2_base.sum():.1f}), evaluation {count}"
-            f"{left.describe(simulator.made)}")
+    def run_stage(label: str, searched: list, held_of, reference_effects: dict,
+                  starts: dict | None = None, steps: dict | None = None,
+                  refit: FirstOrderRefit | None = None, polish: bool = False) -> Stage:
+        """One-parameter searches of `searched` in parallel, each extending the model
+        `reference_effects` (held_of(name): the effects held beside it); on a surrogate,
+        every evaluation is then read again off the surfaces as they ended (a row read
+        early, from fewer points, would sit in a misfit profile beside rows read from more:
+        Table 2's linear law had misfit 8.0 at a = 94 read early, 21.2 at 109 read late).
+        Later stages hold effects at values of their own, so their runs make families of
+        their own and leave this stage's surfaces as they are."""
+        reference = baseline if not reference_effects else \
+            stack(simulator.evaluate(tests, reference_effects))
+        if refit is not None:
+            reference, _ = refit.apply(reference)
+        chi2_ref = misfits_per_test(reference, measured, sigma)
+        left = SearchesLeft(searched, max_evaluations, len(tests), simulator.made,
+                            per_evaluation=simulator.surfaces is not None)
+        against = "baseline" if not reference_effects else \
+            "with " + ", ".join(f"{n} = {v:.4g}" for n, v in reference_effects.items())
+        prefix = f"{label}: " if label else ""
 
-    fits, evaluations = {}, {}
-    with ThreadPoolExecutor(max_workers=len(names)) as pool:
-        futures = {n: pool.submit(search, CANDIDATES[n], tests, baseline, measured, sigma,
-                                  chi2_base, simulator, max_evaluations, report,
-                                  stop_out_of_reach=not thorough) for n in names}
-        for n, f in futures.items():
-            f.add_done_callback(lambda _, n=n: left.finished(n))
-        for n, f in futures.items():
-            fits[n], evaluations[n] = f.result()
+        def report(candidate, value, total, count):
+            left.evaluated(candidate.name, count)
+            say(f"  {prefix}{candidate.name} = {value:.4g} {EFFECTS[candidate.name].unit}: "
+                f"misfit {total:.1f} ({against} {chi2_ref.sum():.1f}), evaluation {count}"
+                f"{left.describe(simulator.made)}")
+
+        fits, evaluations = {}, {}
+        with ThreadPoolExecutor(max_workers=len(searched)) as pool:
+            futures = {n: pool.submit(search, CANDIDATES[n], tests, reference, measured, sigma,
+                                      chi2_ref, simulator, max_evaluations, report,
+                                      stop_out_of_reach=not thorough, held=held_of(n),
+                                      start=(starts or {}).get(n), step=(steps or {}).get(n),
+                                      refit=refit, polish=polish)
+                       for n in searched}
+            for n, f in futures.items():
+                f.add_done_callback(lambda _, n=n: left.finished(n))
+            for n, f in futures.items():
+                fits[n], evaluations[n] = f.result()
+        stage = Stage(label, {n: held_of(n) for n in searched}, dict(reference_effects),
+                      fits, evaluations, chi2_ref, refit=refit)
+        if simulator.surfaces is not None and summary is not None:
+            reread(stage)
+        return stage
+
+    def reread(stage: Stage):
+        simulator.surrogate_std = []      # the report quotes the final reads
+
+        def read(effects):
+            features = stack(simulator.read(tests, effects))
+            return (features, 0.0) if stage.refit is None else stage.refit.apply(features)
+
+        stage.chi2_reference = misfits_per_test(read(stage.reference_effects)[0], measured,
+                                                sigma)
+        for n, held in stage.held.items():
+            candidate = CANDIDATES[n]
+            shifts, evaluations = {}, {}
+            for u in stage.evaluations[n]:
+                evaluations[u], shift = read({**held, n: candidate.to_value(u)})
+                if stage.refit is not None:
+                    shifts[u] = shift
+            stage.evaluations[n] = evaluations
+            us = sorted(evaluations)
+            stopped = stage.fits[n].stopped
+            stage.fits[n] = fit_extension(n, us, [evaluations[u] for u in us],
+                                          measured, sigma, stage.chi2_reference, dof=dof)
+            stage.fits[n].stopped, stage.fits[n].held_shift = stopped, shifts
+        stage.stds = list(simulator.surrogate_std)
+
+    first = run_stage("", names, lambda n: {}, {})
     if simulator.surfaces is not None and summary is not None:
-        # every evaluation read again off the final surfaces: a row read early, from fewer
-        # points, would sit in a misfit profile beside rows read from more (Table 2: the
-        # linear law's misfit 8.0 at a = 94, read early, against 21.2 at 109 read late)
-        simulator.surrogate_std = []
         baseline = stack(simulator.read(tests, {}))
         chi2_base = misfits_per_test(baseline, measured, sigma)
         error_before = feature_errors(tests, baseline)
-        dof = degrees_of_freedom(measured)
-        for n in names:
-            candidate = CANDIDATES[n]
-            evaluations[n] = {u: stack(simulator.read(tests, {n: candidate.to_value(u)}))
-                              for u in evaluations[n]}
-            us = sorted(evaluations[n])
-            stopped = fits[n].stopped
-            fits[n] = fit_extension(n, us, [evaluations[n][u] for u in us], measured, sigma,
-                                    chi2_base, dof=dof)
-            fits[n].stopped = stopped
         say(f"every evaluation read again off the final surfaces: baseline misfit "
             f"{chi2_base.sum():.1f}")
-    simulator.pool.shutdown()
+    fits, evaluations = first.fits, first.evaluations
     cause, reason = select_cause(list(fits.values()))
+    further = None
+    if cause != "none" and max_causes >= 2:
+        further = further_causes(cause, names, first, run_stage, say, measured, sigma)
+    simulator.pool.shutdown()
     result = build_report(tests, baseline, chi2_base, fits, evaluations, cause,
-                          reason, resolution, noise_note, error_before)
+                          reason, resolution, noise_note, error_before, further, max_causes)
     result["wall_s"] = time.time() - t0
     if thorough:
         result["search"] = {"thorough": True, "rate_tolerance": rate_match.RATE_TOLERANCE}
     elif surrogate and summary is not None:
         from .surrogate import STD_TARGET
-        stds = simulator.surrogate_std
+        stds = [x for stage in [first, *(further.stages if further else [])]
+                for x in stage.stds]
         result["search"] = {
             "thorough": False, "surrogate": True, "std_target": STD_TARGET,
             "largest_std_read": max(stds) if stds else None,
@@ -963,6 +1144,12 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     from .diagnose_report import write_report
     write_report(out, result, tests, baseline, evaluations, fits)
     say(f"cause: {cause}. {reason}")
+    if further is not None:
+        say(f"second cause: {further.second}. {further.reason}")
+        if len(further.causes) == 2:
+            say("joint fit: " + ", ".join(f"{n} = {v:.4g} {EFFECTS[n].unit}"
+                                          for n, v in result["joint_parameters"].items())
+                + f" ({further.stopped})")
     return result
 
 
@@ -987,8 +1174,8 @@ def parameter_entry(candidate: Search, fit: ExtensionFit) -> dict:
             "search_stopped": fit.stopped, "baseline": candidate.baseline}
 
 
-def build_report(tests, baseline, chi2_base, fits, evaluations, cause,
-                 reason, resolution, noise_note, error_before) -> dict:
+def extension_entries(tests, fits: dict, evaluations: dict) -> tuple[dict, dict, dict]:
+    """(parameters, extensions, error after) of each fit of a stage, for the report."""
     extensions, parameters, after_by = {}, {}, {}
     for name, fit in fits.items():
         parameters[name] = parameter_entry(CANDIDATES[name], fit)
@@ -1000,9 +1187,62 @@ def build_report(tests, baseline, chi2_base, fits, evaluations, cause,
             "heldout_gain": fit.heldout_gain, "significant": fit.significant,
             "error_after": after_by[name],
             "best_run_value": CANDIDATES[name].to_value(fit.best_u)}
-    error_after = after_by[cause] if cause != "none" else error_before
+    return parameters, extensions, after_by
+
+
+def causes_entries(tests, cause: str, parameters: dict, further: FurtherCauses | None,
+                   max_causes: int) -> dict:
+    """report.json's causes, joint_parameters, second_cause and joint entries, and the
+    features' errors after the causes' fit (None: the first cause's)."""
+    entries = {"causes": [] if cause == "none" else [cause],
+               "joint_parameters": {} if cause == "none" else
+               {cause: parameters[cause]["value"]},
+               "error_after_causes": None}
+    if further is None:
+        why = ("--max-causes 1" if max_causes < 2 else "no first cause")
+        entries["second_cause"] = {"searched": False, "reason": why}
+        return entries
+    second = {"searched": further.second_stage is not None, "cause": further.second,
+              "reason": further.reason}
+    if further.second_stage is not None:
+        stage = further.second_stage
+        params, extensions, _ = extension_entries(tests, stage.fits, stage.evaluations)
+        second.update(held=stage.reference_effects,
+                      misfit_with_first_cause=float(stage.chi2_reference.sum()),
+                      parameters=params, extensions=extensions)
+    entries["second_cause"] = second
+    entries["causes"] = further.causes
+    if len(further.causes) == 2:
+        joint = {}
+        for name in further.causes:
+            turn = further.last_turn(name)
+            joint[name] = dict(parameter_entry(CANDIDATES[name], turn.fits[name]),
+                               held=dict(turn.held[name]))
+        last = further.turns[-1]
+        (name, fit), = last.fits.items()
+        entries["joint_parameters"] = {n: e["value"] for n, e in joint.items()}
+        entries["joint"] = {
+            "parameters": joint, "misfit": fit.chi2_fit, "stopped": further.stopped,
+            "uncertainty_note": ("each parameter's uncertainty is that of its last turn, "
+                                 "with the other held: it leaves out their correlation"),
+            "turns": [{"effect": n, "held": t.held[n], "start": t.reference_effects[n],
+                       "value": CANDIDATES[n].to_value(f.u_fit), "misfit": f.chi2_fit,
+                       "evaluations": len(f.coordinate), "search_stopped": f.stopped}
+                      for t in further.turns for n, f in t.fits.items()]}
+        entries["error_after_causes"] = feature_errors(tests, last.evaluations[name][fit.best_u])
+    return entries
+
+
+def build_report(tests, baseline, chi2_base, fits, evaluations, cause,
+                 reason, resolution, noise_note, error_before,
+                 further: FurtherCauses | None = None, max_causes: int = 2) -> dict:
+    parameters, extensions, after_by = extension_entries(tests, fits, evaluations)
+    causes = causes_entries(tests, cause, parameters, further, max_causes)
+    error_after = causes.pop("error_after_causes") or (
+        after_by[cause] if cause != "none" else error_before)
     return {
         "cause": cause,
+        **causes,
         "parameters": parameters,
         "error_before": error_before,
         "error_after": error_after,

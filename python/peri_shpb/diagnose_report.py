@@ -175,6 +175,39 @@ def _pct(entry, key):
     return "-" if entry is None else f"{entry[key]:.1f}%"
 
 
+def second_cause_lines(result: dict) -> list:
+    """The report's section on the second cause and the joint fit."""
+    second = result.get("second_cause")
+    if not second:
+        return []
+    lines = ["## Second cause", ""]
+    if not second["searched"]:
+        return lines + [f"Not searched: {second['reason']}.", ""]
+    (first, value), = second["held"].items()
+    lines += [f"Each other extension searched beside {first} (held at {value:.4g} "
+              f"{result['parameters'][first]['unit']} and re-fitted to first order at every "
+              f"evaluation; misfit {second['misfit_with_first_cause']:.1f}): "
+              f"**{second['cause']}**. {second['reason']}.", "",
+              "| extension | fitted parameter | misfit | drop (scaled) | held-out gain | "
+              "significant |", "|---|---|---|---|---|---|"]
+    for name, entry in second["parameters"].items():
+        ext = second["extensions"][name]
+        unc = "" if entry["uncertainty"] is None else f" ± {entry['uncertainty']:.3g}"
+        lines.append(f"| {name} | {entry['value']:.4g}{unc} {entry['unit']} | "
+                     f"{ext['misfit_fitted']:.1f} | {ext['scaled_misfit_drop']:.1f} | "
+                     f"{100 * ext['heldout_gain']:.1f}% | "
+                     f"{'yes' if ext['significant'] else 'no'} |")
+    joint = result.get("joint")
+    if joint:
+        values = ", ".join(
+            f"{n} = {e['value']:.4g}"
+            + ("" if e["uncertainty"] is None else f" ± {e['uncertainty']:.3g}")
+            + f" {e['unit']}" for n, e in joint["parameters"].items())
+        lines += ["", f"Joint fit of {' and '.join(result['causes'])}: {values}; misfit "
+                      f"{joint['misfit']:.1f} ({joint['stopped']}; {joint['uncertainty_note']})."]
+    return lines + [""]
+
+
 def markdown(result: dict, wave_figures=()) -> str:
     ev = result["evidence"]
     lines = [f"# Diagnosis: {result['cause']}", "",
@@ -209,7 +242,9 @@ def markdown(result: dict, wave_figures=()) -> str:
     lines += [""] + [f"- {name}: search stopped: {entry.get('search_stopped', '?')}; baseline "
                      f"{entry['baseline']}" for name, entry in result["parameters"].items()]
     lines += ["", f"Rule: {ev['rule']}.", "", "![misfit profiles](figures/misfit_profiles.png)",
-              "", "![peaks](figures/peaks.png)", "", "## Noise", ""]
+              "", "![peaks](figures/peaks.png)", ""]
+    lines += second_cause_lines(result)
+    lines += ["## Noise", ""]
     noise = ev["noise"]
     lines.append(f"- waveform tests: {noise['waveforms']}.")
     if "summary" in noise:

@@ -161,6 +161,53 @@ def best_coordinate(us: np.ndarray, total: np.ndarray) -> tuple[float, float | N
     return float(us[best]), None
 
 
+class FirstOrderRefit:
+    """A held cause re-fitted to first order while another effect is searched beside it.
+    Its features' derivative in its coordinate comes from the evaluations it was fitted on
+    (a straight line through the three nearest its best, per test and feature); at each
+    evaluation of the other effect, the shift of the held coordinate that minimises the
+    misfit of the linearised features is closed-form (weighted least squares in one
+    unknown), kept within the evaluated span. Held at its fit without this, a cause that
+    absorbed part of a second effect hides it: the second's conditional profile is flat."""
+
+    def __init__(self, us, features, u_held: float, measured, sigma):
+        us = np.asarray(us, dtype=float)
+        feats = np.asarray(features, dtype=float)          # [evaluation, test, feature]
+        nearest = np.argsort(np.abs(us - u_held))[:3]
+        x = us[nearest] - u_held
+        self.u_held = float(u_held)
+        self.span = (float(us.min() - u_held), float(us.max() - u_held))
+        if len(nearest) < 2 or np.ptp(x) <= 0:
+            self.slope = np.zeros(feats.shape[1:])
+        else:
+            y = feats[nearest]
+            good = np.all(np.isfinite(y), axis=0)
+            xm = x - x.mean()
+            slope = np.tensordot(xm, np.nan_to_num(y - y.mean(axis=0)), axes=1) / np.sum(xm ** 2)
+            self.slope = np.where(good, slope, 0.0)
+        self.measured = np.asarray(measured, dtype=float)
+        self.sigma = np.asarray(sigma, dtype=float)
+
+    def shift(self, features) -> float:
+        """The held coordinate's best shift for these features [test, feature]."""
+        f = np.asarray(features, dtype=float)
+        known = np.isfinite(self.measured) & np.isfinite(self.sigma) & (self.sigma > 0) & \
+            np.isfinite(f)
+        w = np.where(known, 1.0 / np.where(known, self.sigma, 1.0) ** 2, 0.0)
+        j = self.slope
+        denominator = float(np.sum(w * j * j))
+        if denominator <= 0:
+            return 0.0
+        residual = np.where(known, f - self.measured, 0.0)
+        delta = -float(np.sum(w * j * residual)) / denominator
+        return float(np.clip(delta, *self.span))
+
+    def apply(self, features) -> tuple[np.ndarray, float]:
+        """(features with the held cause re-fitted, its shift)."""
+        delta = self.shift(features)
+        return np.asarray(features, dtype=float) + self.slope * delta, delta
+
+
 @dataclass
 class ExtensionFit:
     """The outcome of fitting one extension to every test."""
@@ -175,6 +222,9 @@ class ExtensionFit:
     heldout_u: list = field(default_factory=list)
     dof: int = 1
     stopped: str = ""                 # why the search ended
+    # beside a held cause re-fitted to first order (FirstOrderRefit): its shift at each
+    # evaluated u
+    held_shift: dict = field(default_factory=dict)
 
     @property
     def delta_chi2(self) -> float:

@@ -20,7 +20,7 @@ import numpy as np
 
 from . import jsonio
 from .data import ShpbTest, TestSetup, load_test, write_test
-from .effects import BASELINE_GC, BASELINE_MATERIAL, EFFECTS  # noqa: F401 (re-exported)
+from .effects import BASELINE_GC, BASELINE_MATERIAL, EFFECTS, clash  # noqa: F401 (re-exported)
 from .rundir import load_run, read_bar_record
 from .errors import PeriShpbError
 from .lammps import run_deck
@@ -232,8 +232,9 @@ def parse_effects(items) -> dict:
         if name in effects:
             raise PeriShpbError(f"--effect {name} given twice")
         effects[name] = value
-    if "rate_gc_linear" in effects and "rate_gc_power" in effects:
-        raise PeriShpbError("--effect rate_gc_linear and rate_gc_power both set G_c: use one")
+    why = clash(effects)
+    if why:
+        raise PeriShpbError(f"--effect {why}")
     return effects
 
 

@@ -1,14 +1,17 @@
 """diagnose, blind: each case plants one effect, of a strength drawn from the case's seed
 within the documented range (doc/peri_shpb_diagnose.rst), in two simulated lab tests with 1%
 gauge noise, writes only the lab's files, runs `bin/peri-shpb diagnose` on them and requires
-the planted effect named with its parameter within 15%; data from the baseline model itself
-must give 'none'. Quick resolution. Each case is its own ctest entry
+the planted effect named with its parameter within 15%, and no second cause; data from the
+baseline model itself must give 'none'. Two cases plant two effects at once
+(PAIRS) and require both named, the first as the cause, with both parameters of the joint
+fit within 15%. Quick resolution. Each case is its own ctest entry
 (deck.test_diagnose_blind.<case>)."""
 
 import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,7 +19,7 @@ import pytest
 from lmprun import ENV, ROOT
 
 sys.path.insert(0, str(ROOT / "python"))
-from peri_shpb.effects import EFFECTS  # noqa: E402
+from peri_shpb.effects import BLIND_PAIRS, EFFECTS  # noqa: E402
 
 PEAK_AMPLITUDES = (250e6, 400e6)      # two strikes: two strain rates
 NOISE = 0.01
@@ -28,6 +31,8 @@ RATE_LAWS = {"rate_gc_linear", "rate_gc_power"}
 # effect gets its blind case with its file
 CASES = {"null": (11, None)} | {name: (e.blind_seed, list(e.blind_ranges))
                                 for name, e in EFFECTS.items()}
+# two effects planted together (the registry's BLIND_PAIRS: first+second -> seed)
+PAIRS = BLIND_PAIRS
 
 
 def draw(rng, ranges):
@@ -52,17 +57,13 @@ KNOWN_BIAS = {}
 
 def cases():
     return [pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=KNOWN_BIAS[c]))
-            if c in KNOWN_BIAS else c for c in CASES]
+            if c in KNOWN_BIAS else c for c in [*CASES, *PAIRS]]
 
 
-@pytest.mark.parametrize("case", cases())
-def test_diagnose_names_the_planted_effect(case, tmp_path):
-    seed, ranges = CASES[case]
-    rng = np.random.default_rng(seed)
-    planted = None if ranges is None else draw(rng, ranges)
+def plant_and_diagnose(tmp_path, rng, planted: dict) -> tuple[dict, Path]:
     data = tmp_path / "lab"
     for k, amplitude in enumerate(PEAK_AMPLITUDES):
-        effect = [] if planted is None else ["--effect", f"{case}={planted:.6g}"]
+        effect = [a for n, v in planted.items() for a in ("--effect", f"{n}={v:.6g}")]
         run("plant", "--rate", 30, "--amplitude", amplitude, "--noise", NOISE,
             "--seed", int(rng.integers(1 << 30)), "--out", data / f"test{k + 1}", *effect)
     # only what a lab records: nothing in the data names the effect
@@ -72,20 +73,46 @@ def test_diagnose_names_the_planted_effect(case, tmp_path):
     out = tmp_path / "diagnosis"
     run("diagnose", data, "--out", out)
     report = json.loads((out / "report.json").read_text())
-    for key in ("cause", "parameters", "error_before", "error_after", "gain", "evidence"):
+    for key in ("cause", "causes", "joint_parameters", "parameters", "error_before",
+                "error_after", "gain", "evidence"):
         assert key in report
     found = report["parameters"]
     summary = {n: round(p["value"], 3) for n, p in found.items()}
-    print(f"{case}: planted {planted}, cause {report['cause']}, fitted {summary}")
+    print(f"planted {planted}, causes {report['causes']}, joint {report['joint_parameters']}, "
+          f"first-stage fits {summary}")
     for name, p in found.items():       # shown when the case fails (pytest keeps it otherwise)
         print(f"  {name}: {p['value']:.4g} +- {p['uncertainty']} (curvature "
               f"{p['uncertainty_curvature']}, jackknife {p['uncertainty_jackknife']}) {p['unit']}")
+    print(f"  second cause: {report['second_cause']}")
+    return report, out
+
+
+@pytest.mark.parametrize("case", cases())
+def test_diagnose_names_the_planted_effect(case, tmp_path):
+    if case in PAIRS:
+        rng = np.random.default_rng(PAIRS[case])
+        planted = {n: draw(rng, list(EFFECTS[n].blind_ranges)) for n in case.split("+")}
+        report, out = plant_and_diagnose(tmp_path, rng, planted)
+        assert report["cause"] == case.split("+")[0], report["evidence"]["reason"]
+        assert report["causes"] == case.split("+"), report["second_cause"]
+        for name, value in planted.items():
+            assert report["joint_parameters"][name] == pytest.approx(value, rel=TOLERANCE), \
+                report.get("joint")
+        return
+    seed, ranges = CASES[case]
+    rng = np.random.default_rng(seed)
+    planted = None if ranges is None else draw(rng, ranges)
+    report, out = plant_and_diagnose(tmp_path, rng, {} if planted is None else {case: planted})
+    found = report["parameters"]
     if planted is None:
         assert report["cause"] == "none", report["evidence"]["reason"]
+        assert report["causes"] == []
         return
     allowed = RATE_LAWS if case in RATE_LAWS else {case}
     assert report["cause"] in allowed, report["evidence"]["reason"]
-    assert found[case]["value"] == pytest.approx(planted, rel=TOLERANCE), summary
+    assert found[case]["value"] == pytest.approx(planted, rel=TOLERANCE), found
+    # one effect planted: no second cause
+    assert report["causes"] == [report["cause"]], report["second_cause"]
     # the cause's fit is what lowers the errors: the peak is no worse than before
     gain = report["gain"]["peak_stress_MPa"]
     assert gain["rms"] >= -1.0

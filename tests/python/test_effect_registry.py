@@ -83,3 +83,17 @@ def test_the_docs_tables_are_those_of_the_registry():
         assert f"``{e.name}``" in text and e.range_text() in text
     doc = (ROOT / "doc" / "peri_shpb_diagnose.rst").read_text()
     assert ".. include:: effects_library.inc" in doc and ".. include:: effects_blind.inc" in doc
+
+
+def test_the_blind_pairs_are_registered_effects_that_can_act_together():
+    from peri_shpb.effects import BLIND_PAIRS, clash
+    assert len(BLIND_PAIRS) >= 2
+    assert len(set(BLIND_PAIRS.values())) == len(BLIND_PAIRS)        # a seed each
+    for pair in BLIND_PAIRS:
+        names = pair.split("+")
+        assert len(names) == 2 and all(n in EFFECTS for n in names), pair
+        assert clash(names) is None, pair
+    # two laws of G_c cannot: each would set G_c
+    assert "both set G_c" in clash(["rate_gc_linear", "rate_gc_power"])
+    with pytest.raises(PeriShpbError, match="both set G_c"):
+        simulate.parse_effects(["rate_gc_linear=30", "rate_gc_power=1"])

@@ -186,3 +186,22 @@ def test_a_search_out_of_reach_of_significance_may_stop():
     assert out_of_reach({0.0: 28.0, 0.3: 27.5, 0.6: 27.0}, baseline, 40, 0) is not None
     assert out_of_reach({0.0: 24.0, 0.3: 23.0, 0.6: 22.0}, baseline, 40, 0) is None
     assert baseline - 22.0 < SIGNIFICANT_DELTA_CHI2
+
+
+def test_a_held_cause_refitted_to_first_order_recovers_the_shift_of_a_linear_model():
+    from peri_shpb.selection import FirstOrderRefit
+    # features linear in the held coordinate u: f = a + b u; measured at u = 0.3
+    a = np.array([[1.0, 2.0, np.nan], [0.5, -1.0, 3.0]])
+    b = np.array([[2.0, -1.0, 0.0], [1.0, 4.0, 0.5]])
+    measured, sigma = a + 0.3 * b, np.full(a.shape, 0.1)
+    us = [-0.4, 0.0, 0.4]
+    refit = FirstOrderRefit(us, [a + u * b for u in us], 0.0, measured, sigma)
+    features, shift = refit.apply(a)           # held at u = 0
+    assert shift == pytest.approx(0.3)
+    assert np.allclose(np.nan_to_num(features), np.nan_to_num(measured))
+    # never beyond the evaluated span: the derivative is not known there
+    far = FirstOrderRefit(us, [a + u * b for u in us], 0.0, a + 5.0 * b, sigma)
+    assert far.shift(a) == pytest.approx(0.4)
+    # a held cause the features do not move cannot shift
+    flat = FirstOrderRefit(us, [a for _ in us], 0.0, measured, sigma)
+    assert flat.shift(a) == 0.0

@@ -108,8 +108,28 @@ def test_the_gc_laws_and_the_baseline_are_one_family_at_their_gc():
     assert family == GC_FAMILY and math.exp(z) == pytest.approx(BASELINE_GC * 5.0)
     family, z = surrogate_coordinate({"specimen_modulus": 400.0}, 30.0)
     assert family == "specimen_modulus" and z == pytest.approx(math.log(400.0))
-    with pytest.raises(Exception, match="one effect at a time"):
-        surrogate_coordinate({"specimen_modulus": 400.0, "bar_dispersion": 19.0}, 30.0)
+    with pytest.raises(Exception, match="both set G_c"):
+        surrogate_coordinate({"rate_gc_linear": 50.0, "rate_gc_power": 2.0}, 30.0)
+
+
+def test_held_effects_make_families_of_their_own_and_the_last_effect_is_the_coordinate():
+    # a second cause searched beside the first: the first is held at one value
+    family, z = surrogate_coordinate({"specimen_modulus": 400.0, "bar_dispersion": 19.0}, 30.0)
+    assert family == "bar_dispersion@specimen_modulus=400" and z == pytest.approx(math.log(19.0))
+    other, _ = surrogate_coordinate({"specimen_modulus": 420.0, "bar_dispersion": 19.0}, 30.0)
+    assert other != family
+    family, z = surrogate_coordinate({"bar_dispersion": 19.0, "rate_gc_linear": 50.0}, 30.0)
+    assert family == f"{GC_FAMILY}@bar_dispersion=19"
+    assert math.exp(z) == pytest.approx(50.0 * 30.0 + BASELINE_GC)
+    # its runs plant the held effect beside the G_c the coordinate stands for
+    planted = surrogate_deck_effects(family, z, 30.0, {"bar_dispersion": 19.0,
+                                                       "rate_gc_linear": 50.0})
+    assert planted == {"bar_dispersion": 19.0, "rate_gc_linear": pytest.approx(50.0)}
+    family, _ = surrogate_coordinate({"rate_gc_linear": 50.0, "bar_dispersion": 19.0}, 30.0)
+    assert family == "bar_dispersion@rate_gc_linear=50"
+    assert surrogate_deck_effects(family, math.log(19.0), 30.0, {
+        "rate_gc_linear": 50.0, "bar_dispersion": 19.0}) == {"rate_gc_linear": 50.0,
+                                                               "bar_dispersion": 19.0}
 
 
 def test_a_gc_family_run_plants_the_linear_law_through_its_gc_at_the_row_rate():

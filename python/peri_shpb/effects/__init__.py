@@ -38,5 +38,20 @@ def registry(modules) -> dict:
 
 EFFECTS = registry(MODULES)
 
-__all__ = ["BASELINE_GC", "BASELINE_MATERIAL", "Discrepancy", "EFFECTS", "Effect", "MODULES",
-           "Search", "registry"]
+# the blind tests' cases with two effects planted together, "first+second" (the first the
+# stronger, named as the cause) and the seed their strengths are drawn with, each from its
+# effect's blind ranges: a rate-dependent G_c in bars that disperse, a softer specimen behind
+# a compliant contact
+BLIND_PAIRS = {"rate_gc_linear+bar_dispersion": 21, "specimen_modulus+contact_compliance": 22}
+
+
+def clash(names) -> str | None:
+    """Why these effects cannot act in one run, or None: two laws of G_c (gc_at_rate) would
+    each set G_c."""
+    laws = sorted(n for n in names if EFFECTS[n].gc_at_rate is not None)
+    if len(laws) > 1:
+        return f"{' and '.join(laws)} both set G_c: use one"
+    return None
+
+__all__ = ["BASELINE_GC", "BASELINE_MATERIAL", "BLIND_PAIRS", "Discrepancy", "EFFECTS", "Effect",
+           "MODULES", "Search", "clash", "registry"]

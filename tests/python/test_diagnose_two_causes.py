@@ -1,0 +1,146 @@
+"""diagnose's second cause and joint fit (diagnose.further_causes), end to end on a summary
+table against a fake simulator: a closed-form peak with two effects planted at once, so that
+the whole path (first stage, the second searched beside the first held, the joint fit by
+turns, report.json's causes and joint_parameters) runs in seconds without LAMMPS."""
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
+import peri_shpb.diagnose as diagnose_module  # noqa: E402
+from peri_shpb.data import write_summary  # noqa: E402
+from peri_shpb.diagnose import JOINT_TURNS, diagnose, further_causes  # noqa: E402
+from peri_shpb.effects import BASELINE_GC, EFFECTS  # noqa: E402
+
+RATES = np.array([13.48, 17.91, 24.47, 29.96, 30.45, 35.17, 45.17, 53.61])
+
+
+def fake_peak(rate: float, effects: dict) -> float:
+    """The peak grows linearly with G_c at the rate (so that a linear law of G_c gives a
+    table on a straight line in the rate, and the noise diagnose estimates from the scatter
+    about one is the planted noise); a softer specimen lowers every peak by the same stress
+    (a signature apart from the law's), bar dispersion lowers it in proportion to the rate;
+    contact compliance does nothing."""
+    gc = BASELINE_GC
+    for name, value in effects.items():
+        law = EFFECTS[name].gc_at_rate
+        if law is not None:
+            gc = law(value, rate)
+    peak = 100.0 + 0.4 * gc
+    if "specimen_modulus" in effects:
+        peak += 100.0 * math.log(effects["specimen_modulus"] / 500.0)
+    if "bar_dispersion" in effects:
+        peak *= 1.0 - 2e-5 * effects["bar_dispersion"] * rate
+    return peak
+
+
+class FakeSimulator:
+    """What diagnose() asks of diagnose.Simulator, with fake_peak for the runs."""
+
+    def __init__(self, *args, **kwargs):
+        self.made = self.reused = self.lammps_runs = 0
+        self.surfaces = None
+        self.surrogate_std = []
+        self.evaluated = []          # the effects of every evaluation, in order
+        self.pool = type("Pool", (), {"shutdown": lambda self: None})()
+
+    def evaluate(self, tests, effects):
+        self.evaluated.append(dict(effects))
+        self.made += len(tests)
+        return np.array([np.array([fake_peak(t.rate, effects)]) for t in tests], dtype=object)
+
+    read = evaluate
+
+
+def table(tmp_path, effects, noise=0.005, seed=3):
+    rng = np.random.default_rng(seed)
+    peaks = [fake_peak(r, effects) * (1 + noise * rng.standard_normal()) for r in RATES]
+    data = tmp_path / "table"
+    data.mkdir()
+    write_summary(data / "tests.csv", RATES, peaks)
+    return data
+
+
+@pytest.fixture
+def fake(monkeypatch):
+    made = []
+
+    def build(*args, **kwargs):
+        made.append(FakeSimulator())
+        return made[-1]
+
+    monkeypatch.setattr(diagnose_module, "Simulator", build)
+    return made
+
+
+def test_two_planted_effects_are_both_named_and_fitted_jointly(tmp_path, fake):
+    truth = {"rate_gc_linear": 30.0, "specimen_modulus": 350.0}
+    report = diagnose(table(tmp_path, truth), tmp_path / "out", quiet=True, max_evaluations=8)
+    assert report["cause"] == "rate_gc_linear"
+    assert report["causes"] == ["rate_gc_linear", "specimen_modulus"]
+    second = report["second_cause"]
+    assert second["cause"] == "specimen_modulus" and second["searched"]
+    # the other law of G_c cannot act beside the first: it is not searched
+    assert "rate_gc_power" not in second["extensions"]
+    assert set(second["held"]) == {"rate_gc_linear"}
+    joint = report["joint_parameters"]
+    for name, value in truth.items():
+        assert joint[name] == pytest.approx(value, rel=0.10), report["joint"]
+    # the joint fit is at least as good as the first cause alone, and it is what lowers the
+    # peak errors
+    assert report["joint"]["misfit"] <= second["misfit_with_first_cause"]
+    assert report["error_after"]["peak_stress_MPa"]["rms_percent"] <= \
+        report["evidence"]["extensions"]["rate_gc_linear"]["error_after"][
+            "peak_stress_MPa"]["rms_percent"]
+    assert 1 <= len(report["joint"]["turns"]) <= JOINT_TURNS
+    # every evaluation of a later stage holds the first cause beside the searched effect
+    evaluated = fake[0].evaluated
+    later = [e for e in evaluated if len(e) == 2]
+    assert later and all("rate_gc_linear" in e for e in later)
+    saved = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert saved["causes"] == report["causes"]
+    assert "Second cause" in (tmp_path / "out" / "report.md").read_text()
+
+
+def test_one_planted_effect_gives_one_cause(tmp_path, fake):
+    report = diagnose(table(tmp_path, {"rate_gc_linear": 30.0}), tmp_path / "out", quiet=True,
+                      max_evaluations=8)
+    assert report["causes"] == ["rate_gc_linear"]
+    assert report["second_cause"]["searched"] and report["second_cause"]["cause"] == "none"
+    assert report["joint_parameters"] == {
+        "rate_gc_linear": report["parameters"]["rate_gc_linear"]["value"]}
+    assert "joint" not in report
+
+
+def test_max_causes_1_searches_no_second_cause(tmp_path, fake):
+    truth = {"rate_gc_linear": 30.0, "specimen_modulus": 350.0}
+    report = diagnose(table(tmp_path, truth), tmp_path / "out", quiet=True, max_causes=1)
+    assert report["causes"] == ["rate_gc_linear"]
+    assert report["second_cause"] == {"searched": False, "reason": "--max-causes 1"}
+    assert all(len(e) <= 1 for e in fake[0].evaluated)
+
+
+def test_no_cause_no_second_search(tmp_path, fake):
+    report = diagnose(table(tmp_path, {}), tmp_path / "out", quiet=True)
+    assert report["cause"] == "none" and report["causes"] == []
+    assert report["joint_parameters"] == {}
+    assert not report["second_cause"]["searched"]
+
+
+def test_a_cause_nothing_can_join_ends_the_search(tmp_path):
+    class Only:
+        fits = {}
+    result = further_causes("rate_gc_linear", ["rate_gc_linear", "rate_gc_power"], Only,
+                            None, print)
+    assert result.causes == ["rate_gc_linear"] and result.second_stage is None
+    assert "no other extension can act beside rate_gc_linear" in result.reason
+
+
+def test_max_causes_must_be_1_or_2(tmp_path):
+    with pytest.raises(Exception, match="--max-causes must be 1 or 2"):
+        diagnose(tmp_path, tmp_path / "out", max_causes=3)
