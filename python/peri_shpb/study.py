@@ -532,8 +532,10 @@ def diagnose_data(out: Path, tests: list, options: StudyOptions, jobs: int) -> d
     result = diagnose(data, out / "diagnosis", resolution=options.diagnose, nranks=options.ranks,
                       jobs=jobs, quiet=options.quiet, horizon=options.horizon,
                       contact=options.contact, surrogate=options.surrogate)
-    return {key: result[key] for key in ("cause", "parameters", "error_before", "error_after",
-                                         "gain", "inertia_share_of_rate_effect", "resolution",
+    return {key: result[key] for key in ("cause", "causes", "joint_parameters",
+                                         "second_cause", "parameters", "error_before",
+                                         "error_after", "gain",
+                                         "inertia_share_of_rate_effect", "resolution",
                                          "search", "runs")} | {
         "reason": result["evidence"]["reason"], "noise": result["evidence"]["noise"],
         "extensions": {n: {k: e[k] for k in ("misfit_baseline", "misfit_fitted",

@@ -611,6 +611,13 @@ def diagnosis_section(d: dict) -> str:
         md += [inertia_share_sentence(share), ""]
     if search_sentence(d):
         md += [search_sentence(d), ""]
+    second = d.get("second_cause") or {}
+    if second.get("searched"):
+        md += [f"A second cause, each other extension searched beside {d['cause']}: "
+               f"**{second['cause']}**. {second['reason']}."
+               + ("" if len(d.get("causes", [])) < 2 else " Joint fit: " + ", ".join(
+                   f"{n} = {v:.4g} {d['parameters'][n]['unit']}"
+                   for n, v in d["joint_parameters"].items()) + "."), ""]
     rows = []
     for name, p in d["parameters"].items():
         e = d["extensions"][name]

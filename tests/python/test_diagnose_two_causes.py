@@ -144,3 +144,19 @@ def test_a_cause_nothing_can_join_ends_the_search(tmp_path):
 def test_max_causes_must_be_1_or_2(tmp_path):
     with pytest.raises(Exception, match="--max-causes must be 1 or 2"):
         diagnose(tmp_path, tmp_path / "out", max_causes=3)
+
+
+def test_the_studys_report_names_both_causes(tmp_path, fake):
+    from types import SimpleNamespace
+
+    from peri_shpb.study import diagnose_data
+    from peri_shpb.study_report import diagnosis_section
+    truth = {"rate_gc_linear": 30.0, "specimen_modulus": 350.0}
+    tests = [SimpleNamespace(rate=r, peak_MPa=fake_peak(r, truth)) for r in RATES]
+    options = SimpleNamespace(diagnose="quick", ranks=1, quiet=True, horizon=None,
+                              contact="hertz", surrogate=False)
+    digest = diagnose_data(tmp_path, tests, options, jobs=1)
+    assert digest["causes"] == ["rate_gc_linear", "specimen_modulus"]
+    text = diagnosis_section(digest)
+    assert "A second cause" in text and "**specimen_modulus**" in text
+    assert "Joint fit: rate_gc_linear = " in text
