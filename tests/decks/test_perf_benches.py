@@ -4,6 +4,7 @@ whatever the machine (agreement of the loops, counts, determinism); the timings 
 are not tested."""
 
 import json
+import math
 import os
 import re
 import subprocess
@@ -142,3 +143,22 @@ def test_diagnose_cost_quick_form():
         difference = float(re.search(rf"rate_gc_linear\s+{mode} .* difference\s+([-+0-9.]+)%",
                                      out).group(1))
         assert abs(difference) <= 10.0, out
+
+
+def test_diagnose_coverage_quick_form(tmp_path):
+    # one planted case and one null set, one extension tried, 3 evaluations: the bench's
+    # whole path (planting, diagnosis, pulls, the nulls' drops, coverage.json)
+    out = bench("bench_diagnose_coverage.py", "--out", str(tmp_path), "--cases", "1",
+                "--nulls", "1", "--effects", "specimen_modulus", "--candidates",
+                "specimen_modulus", "--max-evaluations", "3", timeout=1500)
+    assert re.search(r"case-1: specimen_modulus planted [0-9.]+, fitted [0-9.]+", out), out
+    assert re.search(r"null-1: cause \S+, largest scaled drop -?[0-9.]+", out), out
+    assert "truths inside 1 sigma:" in out and "false positives at the threshold 10.83" in out
+    report = json.loads((tmp_path / "coverage.json").read_text())
+    assert report["summary"]["cases"] == 1 and report["summary"]["nulls"] == 1
+    row, = report["cases"]
+    planted, fitted = row["planted"], row["fitted"]
+    assert 300.0 <= planted <= 850.0 and fitted > 0
+    if row["pull"] is not None:      # the pull is the fit's distance in its own sigma
+        sigma_u = row["uncertainty"] / fitted
+        assert row["pull"] == pytest.approx((math.log(fitted) - math.log(planted)) / sigma_u)

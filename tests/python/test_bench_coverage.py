@@ -1,0 +1,50 @@
+"""The arithmetic of bench/bench_diagnose_coverage.py: pulls in the search's coordinate,
+the coverage fractions and the nulls' false-positive rate."""
+
+import importlib.util
+import math
+from pathlib import Path
+
+import pytest
+
+PATH = Path(__file__).resolve().parents[2] / "bench" / "bench_diagnose_coverage.py"
+spec = importlib.util.spec_from_file_location("bench_diagnose_coverage", PATH)
+coverage = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(coverage)
+
+
+def test_pull_is_in_the_search_coordinate():
+    # specimen_modulus is searched on ln E: a 10% uncertainty is 0.1 in u
+    entry = {"value": 400.0, "uncertainty": 40.0}
+    assert coverage.pull("specimen_modulus", 350.0, entry) == pytest.approx(
+        (math.log(400.0) - math.log(350.0)) / 0.1)
+    # rate_gc_power is searched on n itself
+    assert coverage.pull("rate_gc_power", 1.0, {"value": 1.3, "uncertainty": 0.2}) == \
+        pytest.approx(1.5)
+    assert coverage.pull("rate_gc_power", 1.0, {"value": 1.3, "uncertainty": None}) is None
+
+
+def test_summary_counts_what_it_should():
+    rows = [{"pull": p, "named": True} for p in (0.5, -0.8, 1.5, -2.5)] + \
+        [{"pull": None, "named": False}]
+    nulls = [{"cause": "none", "largest_scaled_drop": 3.0},
+             {"cause": "bar_dispersion", "largest_scaled_drop": 14.0}]
+    s = coverage.summarise(rows, nulls)
+    assert s["cases"] == 5 and s["named"] == 4 and s["with_uncertainty"] == 4
+    assert s["inside_1_sigma"] == 0.5 and s["inside_2_sigma"] == 0.75
+    assert s["mean_pull"] == pytest.approx(-0.325)
+    assert s["false_positives"] == 1 and s["false_positive_rate"] == 0.5
+    assert s["null_largest_scaled_drops"] == [3.0, 14.0]
+    assert s["threshold_at_5_percent"] is None           # 20 nulls needed
+
+
+def test_cases_cycle_through_the_effects_and_draw_inside_their_blind_ranges():
+    from peri_shpb.effects import EFFECTS
+    todo = coverage.cases(12, 10, 0, list(EFFECTS))
+    planted = [c for c in todo if c[1] is not None]
+    assert len(planted) == 12 and len([c for c in todo if c[1] is None]) == 10
+    assert {c[1] for c in planted} == set(EFFECTS)
+    for _, name, value, _ in planted:
+        assert any(lo <= value <= hi for lo, hi in EFFECTS[name].blind_ranges)
+    assert len({c[3] for c in todo}) == len(todo)          # a seed each
+    assert coverage.cases(12, 10, 0, list(EFFECTS)) == todo  # from the seed alone
