@@ -455,6 +455,11 @@ def add_diagnose_command(subparsers):
                              "family of models, instead of a pulse tuned to each row for "
                              "every evaluation; runs are made only where its standard "
                              "deviation exceeds 2%% (doc/peri_shpb_diagnose.rst)")
+    parser.add_argument("--baseline-effect", action="append", default=[],
+                        metavar="NAME=VALUE",
+                        help="an effect that is part of the baseline model, a known property "
+                             "of the set-up (bar_dispersion=19 for 19 mm bars, say): in every "
+                             "run and not a candidate; repeatable")
     parser.add_argument("--max-causes", type=int, default=2, choices=(1, 2), metavar="N",
                         help="2 (the default): after the first cause, every other extension "
                              "is searched beside it for a second significant one, and the "
@@ -466,11 +471,13 @@ def add_diagnose_command(subparsers):
 
 def run_diagnose(args) -> int:
     from .diagnose import diagnose
+    from .simulate import parse_effects
 
     report = diagnose(args.data, args.out, resolution=args.resolution, nranks=args.np,
                       jobs=args.jobs, effects=args.effects,
                       max_evaluations=args.max_evaluations, thorough=args.thorough,
                       surrogate=args.surrogate, max_causes=args.max_causes,
+                      baseline_effects=parse_effects(args.baseline_effect),
                       **discretisation_arguments(args))
     causes = " and ".join(report["causes"]) or "none"
     print(f"cause: {report['cause']} (causes: {causes}); {args.out / 'report.md'}")

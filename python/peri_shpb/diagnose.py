@@ -809,7 +809,8 @@ def evaluated_value(stage: Stage, name: str) -> float:
 
 
 def further_causes(cause: str, names: list, first: Stage, run_stage, say, measured=None,
-                   sigma=None, turns: int = JOINT_TURNS) -> FurtherCauses:
+                   sigma=None, turns: int = JOINT_TURNS, base: dict | None = None
+                   ) -> FurtherCauses:
     """A second cause: every other effect that can act beside `cause` is searched with
     `cause` held at its best evaluation and re-fitted to first order at each evaluation
     (selection.FirstOrderRefit, from the first stage's runs), against that model; the
@@ -817,11 +818,14 @@ def further_causes(cause: str, names: list, first: Stage, run_stage, say, measur
     by turns with real runs, each searched with the other held at its latest value, from its
     latest value with half the registry's step, until a turn moves its parameter by less
     than JOINT_TOLERANCE (the other was fitted at that value already) or `turns` turns are
-    made. The first turn starts the first cause where the first-order re-fit put it."""
-    others = [n for n in names if n != cause and clash([n, cause]) is None]
+    made. The first turn starts the first cause where the first-order re-fit put it.
+    `base`: the effects of the baseline model (known properties of the set-up), held in
+    every run."""
+    base = dict(base or {})
+    others = [n for n in names if n != cause and clash([n, cause, *base]) is None]
     if not others:
         return FurtherCauses(cause, None, "none", f"no other extension can act beside {cause}")
-    held = {cause: evaluated_value(first, cause)}
+    held = {**base, cause: evaluated_value(first, cause)}
     us = sorted(first.evaluations[cause])
     refit = FirstOrderRefit(us, [first.evaluations[cause][u] for u in us],
                             first.fits[cause].best_u, measured, sigma)
@@ -846,8 +850,8 @@ def further_causes(cause: str, names: list, first: Stage, run_stage, say, measur
         other = order[(turn + 1) % 2]
         candidate = CANDIDATES[name]
         stage = run_stage(f"joint fit, turn {turn + 1}", [name],
-                          lambda n, other=other: {other: values[other]},
-                          {other: values[other], name: values[name]},
+                          lambda n, other=other: {**base, other: values[other]},
+                          {**base, other: values[other], name: values[name]},
                           starts={name: values[name]}, steps={name: candidate.step / 2},
                           polish=True)
         further.turns.append(stage)
@@ -976,17 +980,31 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              quiet: bool = False, seed: int = 0,
              horizon: float | None | str = RESOLUTION_HORIZON,
              contact: str = DEFAULT_CONTACT, thorough: bool = False,
-             surrogate: bool = False, max_causes: int = 2) -> dict:
+             surrogate: bool = False, max_causes: int = 2,
+             baseline_effects: dict | None = None) -> dict:
+    """`baseline_effects`: effects that are part of the baseline model, known properties of
+    the set-up (the bars' dispersion for their diameter, say): in every run, and not among
+    the candidates."""
     check_search(thorough, surrogate)
     if max_causes not in (1, 2):
         raise PeriShpbError(f"--max-causes must be 1 or 2, not {max_causes}")
     horizon = resolve_horizon(resolution, horizon)
     discretisation_variables(spacing(resolution), horizon, contact)
-    names = list(effects or CANDIDATES)
-    unknown = [n for n in names if n not in CANDIDATES]
+    base = dict(baseline_effects or {})
+    unknown = [n for n in [*(effects or []), *base] if n not in CANDIDATES]
     if unknown:
         raise PeriShpbError(f"unknown effect(s) {', '.join(unknown)}: use "
                             f"{', '.join(CANDIDATES)}")
+    if clash(base):
+        raise PeriShpbError(f"--baseline-effect {clash(base)}")
+    in_base = [n for n in (effects or []) if n in base]
+    if in_base:
+        raise PeriShpbError(f"{', '.join(in_base)} is part of the baseline "
+                            "(--baseline-effect): it cannot be a candidate too")
+    names = [n for n in (effects or CANDIDATES) if n not in base and clash([n, *base]) is None]
+    if not names:
+        raise PeriShpbError("no candidate is left beside the baseline's effects "
+                            f"({', '.join(base)})")
     if max_evaluations < 3:
         raise PeriShpbError("--max-evaluations must be at least 3 (the first bracket)")
     directories, summary = test_set_contents(data)
@@ -1029,7 +1047,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
         f"waveforms) at resolution {resolution}; {len(names)} extensions; output in {out}")
     measured = stack([t.values for t in tests])
     sigma = stack([t.sigma for t in tests])
-    baseline = stack(simulator.evaluate(tests, {}))
+    baseline = stack(simulator.evaluate(tests, base))
     chi2_base = misfits_per_test(baseline, measured, sigma)
     error_before = feature_errors(tests, baseline)
     say(f"baseline: misfit {chi2_base.sum():.1f} over {int(np.isfinite(measured).sum())} "
@@ -1106,9 +1124,9 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
             stage.fits[n].stopped, stage.fits[n].held_shift = stopped, shifts
         stage.stds = list(simulator.surrogate_std)
 
-    first = run_stage("", names, lambda n: {}, {})
+    first = run_stage("", names, lambda n: dict(base), dict(base))
     if simulator.surfaces is not None and summary is not None:
-        baseline = stack(simulator.read(tests, {}))
+        baseline = stack(simulator.read(tests, base))
         chi2_base = misfits_per_test(baseline, measured, sigma)
         error_before = feature_errors(tests, baseline)
         say(f"every evaluation read again off the final surfaces: baseline misfit "
@@ -1117,10 +1135,12 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     cause, reason = select_cause(list(fits.values()))
     further = None
     if cause != "none" and max_causes >= 2:
-        further = further_causes(cause, names, first, run_stage, say, measured, sigma)
+        further = further_causes(cause, names, first, run_stage, say, measured, sigma,
+                                 base=base)
     simulator.pool.shutdown()
     result = build_report(tests, baseline, chi2_base, fits, evaluations, cause,
-                          reason, resolution, noise_note, error_before, further, max_causes)
+                          reason, resolution, noise_note, error_before, further, max_causes,
+                          base)
     result["wall_s"] = time.time() - t0
     if thorough:
         result["search"] = {"thorough": True, "rate_tolerance": rate_match.RATE_TOLERANCE}
@@ -1235,7 +1255,8 @@ def causes_entries(tests, cause: str, parameters: dict, further: FurtherCauses |
 
 def build_report(tests, baseline, chi2_base, fits, evaluations, cause,
                  reason, resolution, noise_note, error_before,
-                 further: FurtherCauses | None = None, max_causes: int = 2) -> dict:
+                 further: FurtherCauses | None = None, max_causes: int = 2,
+                 base: dict | None = None) -> dict:
     parameters, extensions, after_by = extension_entries(tests, fits, evaluations)
     causes = causes_entries(tests, cause, parameters, further, max_causes)
     error_after = causes.pop("error_after_causes") or (
@@ -1260,15 +1281,26 @@ def build_report(tests, baseline, chi2_base, fits, evaluations, cause,
         },
         "inertia_share_of_rate_effect": inertia_share(tests, baseline),
         "resolution": resolution,
-        "baseline_model": {"material": BASELINE_MATERIAL, "gc_J_m2": BASELINE_GC,
-                           "specimen_modulus_GPa": 500.0, "contact": "hertz, no interface compliance",
-                           "bar_dispersion": False},
+        "baseline_model": baseline_model(base or {}),
         "tests": [{"test": t.name, "kind": t.kind, "strain_rate_per_s": t.rate,
                    "measured": dict(zip(list(FEATURES) + list(WAVE_KEYS), map(_num, t.values))),
                    "sigma": dict(zip(list(FEATURES) + list(WAVE_KEYS), map(_num, t.sigma))),
                    "baseline": dict(zip(list(FEATURES) + list(WAVE_KEYS), map(_num, b))),
                    "gauge_noise": t.gauge_noise} for t, b in zip(tests, baseline)],
     }
+
+
+def baseline_model(base: dict) -> dict:
+    """What the baseline model is: the paper's law at zero rate, and the baseline effects."""
+    model = {"material": BASELINE_MATERIAL, "gc_J_m2": BASELINE_GC,
+             "specimen_modulus_GPa": base.get("specimen_modulus", 500.0),
+             "contact": "hertz, no interface compliance" if "contact_compliance" not in base
+             else f"hertz, interface compliance {base['contact_compliance']:g} "
+                  f"{EFFECTS['contact_compliance'].unit}",
+             "bar_dispersion": False if "bar_dispersion" not in base
+             else f"{base['bar_dispersion']:g} {EFFECTS['bar_dispersion'].unit}",
+             "effects": dict(base)}
+    return model
 
 
 def _num(v):

@@ -183,7 +183,8 @@ def second_cause_lines(result: dict) -> list:
     lines = ["## Second cause", ""]
     if not second["searched"]:
         return lines + [f"Not searched: {second['reason']}.", ""]
-    (first, value), = second["held"].items()
+    first = result["cause"]
+    value = second["held"][first]
     lines += [f"Each other extension searched beside {first} (held at {value:.4g} "
               f"{result['parameters'][first]['unit']} and re-fitted to first order at every "
               f"evaluation; misfit {second['misfit_with_first_cause']:.1f}): "

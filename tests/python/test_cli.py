@@ -141,6 +141,12 @@ def test_diagnose_and_plant_reject_bad_input_before_running(tmp_path, capsys):
     assert cli.main(["diagnose", str(data), "--out", str(out), "--thorough",
                      "--surrogate"]) == 2
     assert "exclude each other" in capsys.readouterr().err
+    assert cli.main(["diagnose", str(data), "--out", str(out), "--baseline-effect",
+                     "bar_dispersion"]) == 2
+    assert "expected NAME=VALUE" in capsys.readouterr().err
+    assert cli.main(["diagnose", str(data), "--out", str(out), "--baseline-effect",
+                     "bar_dispersion=19", "--effects", "bar_dispersion"]) == 2
+    assert "part of the baseline" in capsys.readouterr().err
     assert not out.exists()
     assert cli.main(["study", "--surrogate", "--out", str(tmp_path / "s")]) == 2
     assert "give --diagnose" in capsys.readouterr().err

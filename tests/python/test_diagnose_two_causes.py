@@ -160,3 +160,28 @@ def test_the_studys_report_names_both_causes(tmp_path, fake):
     text = diagnosis_section(digest)
     assert "A second cause" in text and "**specimen_modulus**" in text
     assert "Joint fit: rate_gc_linear = " in text
+
+
+def test_a_known_property_of_the_set_up_is_part_of_the_baseline(tmp_path, fake):
+    # the bars disperse (19 mm) and the lab knows it: in every run, and not a candidate
+    truth = {"bar_dispersion": 19.0, "rate_gc_linear": 30.0}
+    report = diagnose(table(tmp_path, truth), tmp_path / "out", quiet=True, max_evaluations=8,
+                      baseline_effects={"bar_dispersion": 19.0})
+    assert all(e.get("bar_dispersion") == 19.0 for e in fake[0].evaluated)
+    assert "bar_dispersion" not in report["parameters"]
+    assert report["baseline_model"]["effects"] == {"bar_dispersion": 19.0}
+    assert report["baseline_model"]["bar_dispersion"] == "19 mm"
+    assert report["cause"] == "rate_gc_linear"
+    assert report["parameters"]["rate_gc_linear"]["value"] == pytest.approx(30.0, rel=0.05)
+    assert report["causes"] == ["rate_gc_linear"]
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"baseline_effects": {"rate_gc_linear": 30.0}, "effects": ["rate_gc_linear"]},
+     "part of the baseline"),
+    ({"baseline_effects": {"rate_gc_linear": 30.0, "rate_gc_power": 1.0}}, "both set G_c"),
+    ({"baseline_effects": {"nonsense": 1.0}}, "unknown effect"),
+])
+def test_baseline_effects_are_checked(tmp_path, kwargs, message):
+    with pytest.raises(Exception, match=message):
+        diagnose(tmp_path, tmp_path / "out", **kwargs)
