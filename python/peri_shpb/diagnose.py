@@ -128,6 +128,7 @@ class MeasuredTest:
     path: Path | None = None
     gauge_noise: dict | None = None
     incident_peak: float | None = None
+    noise_bias: np.ndarray | None = None   # taken off values: what the noise added to them
 
 
 def gauge_noise(test, quiet_until_s: float) -> dict:
@@ -201,7 +202,16 @@ def measure_waveform_test(test, seed: int, say=None) -> MeasuredTest:
     if len(samples) < BOOTSTRAP // 2:
         raise PeriShpbError(f"{test.path}: the reduction fails on most noisy copies of the "
                             "test; its noise is too large to diagnose")
-    spread = np.nanstd(np.array(samples), axis=0)
+    samples = np.array(samples)
+    # noise biases some features (the peak of a noisy record reads high, a noisy regressor
+    # flattens a slope), and simulated records have none: the copies' mean shift from the
+    # record estimates that bias, which is taken off (bootstrap bias correction); its own
+    # scatter, spread / sqrt(copies), joins the noise. At 1% gauge noise the shift reaches
+    # 0.8 sigma (P1/P2 and the strain rate of a weak disc; 0.3 sigma for the peak)
+    spread = np.nanstd(samples, axis=0)
+    bias = np.nan_to_num(np.nanmean(samples, axis=0) - values)
+    values = values - bias
+    spread = spread * math.sqrt(1.0 + 1.0 / len(samples))
     incident_peak = float(np.max(np.abs(reduction.incident_strain)))
     floor = np.array([MODEL_FLOOR[k] * abs(v) for k, v in zip(FEATURES, values)]
                      + [WAVE_FLOOR * incident_peak] * len(WAVE_KEYS))
@@ -209,7 +219,7 @@ def measure_waveform_test(test, seed: int, say=None) -> MeasuredTest:
     # the strain rate the G_c laws are evaluated at: the lab's, else the reduced one
     rate = test.setup.strain_rate_per_s or reduction.strain_rate_per_s
     return MeasuredTest(test.name, "waveforms", float(rate), values, spread, sigma, span,
-                        test.path, noise, incident_peak)
+                        test.path, noise, incident_peak, bias)
 
 
 def measure_summary(summary) -> tuple[list, float, str]:
@@ -1286,7 +1296,10 @@ def build_report(tests, baseline, chi2_base, fits, evaluations, cause,
                    "measured": dict(zip(list(FEATURES) + list(WAVE_KEYS), map(_num, t.values))),
                    "sigma": dict(zip(list(FEATURES) + list(WAVE_KEYS), map(_num, t.sigma))),
                    "baseline": dict(zip(list(FEATURES) + list(WAVE_KEYS), map(_num, b))),
-                   "gauge_noise": t.gauge_noise} for t, b in zip(tests, baseline)],
+                   "gauge_noise": t.gauge_noise,
+                   "noise_bias": None if t.noise_bias is None else dict(zip(
+                       list(FEATURES) + list(WAVE_KEYS), map(_num, t.noise_bias)))}
+                  for t, b in zip(tests, baseline)],
     }
 
 

@@ -33,6 +33,11 @@ CASES = {"null": (11, None)} | {name: (e.blind_seed, list(e.blind_ranges))
                                 for name, e in EFFECTS.items()}
 # two effects planted together (the registry's BLIND_PAIRS: first+second -> seed)
 PAIRS = BLIND_PAIRS
+# the single-effect cases that also search for a second cause (and must find none); the
+# others stop at the first (--max-causes 1): the second stage costs about half as much again
+# as the first, and CI's time is kept for the pairs. The null case has no first cause, so
+# no second stage either way.
+SECOND_STAGE = {"null", "rate_gc_linear", "specimen_modulus"}
 
 
 def draw(rng, ranges):
@@ -60,7 +65,8 @@ def cases():
             if c in KNOWN_BIAS else c for c in [*CASES, *PAIRS]]
 
 
-def plant_and_diagnose(tmp_path, rng, planted: dict) -> tuple[dict, Path]:
+def plant_and_diagnose(tmp_path, rng, planted: dict, max_causes: int = 2
+                       ) -> tuple[dict, Path]:
     data = tmp_path / "lab"
     for k, amplitude in enumerate(PEAK_AMPLITUDES):
         effect = [a for n, v in planted.items() for a in ("--effect", f"{n}={v:.6g}")]
@@ -71,7 +77,7 @@ def plant_and_diagnose(tmp_path, rng, planted: dict) -> tuple[dict, Path]:
         assert sorted(p.name for p in test.iterdir()) == ["gauges.csv", "test.json"]
         assert "effect" not in (test / "test.json").read_text()
     out = tmp_path / "diagnosis"
-    run("diagnose", data, "--out", out)
+    run("diagnose", data, "--out", out, "--max-causes", max_causes)
     report = json.loads((out / "report.json").read_text())
     for key in ("cause", "causes", "joint_parameters", "parameters", "error_before",
                 "error_after", "gain", "evidence"):
@@ -102,7 +108,8 @@ def test_diagnose_names_the_planted_effect(case, tmp_path):
     seed, ranges = CASES[case]
     rng = np.random.default_rng(seed)
     planted = None if ranges is None else draw(rng, ranges)
-    report, out = plant_and_diagnose(tmp_path, rng, {} if planted is None else {case: planted})
+    report, out = plant_and_diagnose(tmp_path, rng, {} if planted is None else {case: planted},
+                                     max_causes=2 if case in SECOND_STAGE else 1)
     found = report["parameters"]
     if planted is None:
         assert report["cause"] == "none", report["evidence"]["reason"]
@@ -111,8 +118,9 @@ def test_diagnose_names_the_planted_effect(case, tmp_path):
     allowed = RATE_LAWS if case in RATE_LAWS else {case}
     assert report["cause"] in allowed, report["evidence"]["reason"]
     assert found[case]["value"] == pytest.approx(planted, rel=TOLERANCE), found
-    # one effect planted: no second cause
+    # one effect planted: no second cause (searched only in the SECOND_STAGE cases)
     assert report["causes"] == [report["cause"]], report["second_cause"]
+    assert report["second_cause"]["searched"] == (case in SECOND_STAGE)
     # the cause's fit is what lowers the errors: the peak is no worse than before
     gain = report["gain"]["peak_stress_MPa"]
     assert gain["rms"] >= -1.0

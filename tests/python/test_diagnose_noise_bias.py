@@ -1,0 +1,66 @@
+"""diagnose's measured features on the footing of simulated ones: the bias the gauge noise
+gives them (the peak of a noisy record reads high) is estimated from the noisy copies of
+the bootstrap and taken off (diagnose.measure_waveform_test)."""
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
+import peri_shpb.diagnose as D  # noqa: E402
+from peri_shpb.features import FEATURES  # noqa: E402
+from peri_shpb.synthetic import SyntheticSpec, make_synthetic_test  # noqa: E402
+
+PEAK = FEATURES.index("peak_stress_MPa")
+NOISE = 2e-5          # 2% of the incident amplitude
+
+
+def features_of(test):
+    reduction = D.reduce_smoothed(test)
+    return D.feature_vector(reduction, 2.0 * reduction.time_to_peak_s + 5e-6)
+
+
+def test_the_bias_taken_off_is_the_copies_mean_shift():
+    test, _ = make_synthetic_test(SyntheticSpec(noise_std=NOISE, seed=1))
+    measured = D.measure_waveform_test(test, seed=1)
+    raw = features_of(test)
+    finite = np.isfinite(raw)
+    assert np.allclose((measured.values + measured.noise_bias)[finite], raw[finite])
+    assert measured.noise_bias[PEAK] > 0          # a noisy peak reads high
+
+
+def test_taking_the_bias_off_brings_a_noisy_peak_closer_to_the_noiseless_one():
+    clean, _ = make_synthetic_test(SyntheticSpec(noise_std=0.0, seed=0))
+    truth = features_of(clean)[PEAK]
+    raw, corrected = [], []
+    for seed in range(1, 9):
+        test, _ = make_synthetic_test(SyntheticSpec(noise_std=NOISE, seed=seed))
+        measured = D.measure_waveform_test(test, seed=seed)
+        corrected.append(measured.values[PEAK] - truth)
+        raw.append(measured.values[PEAK] + measured.noise_bias[PEAK] - truth)
+    # measured 2026-12-24: +6.55 MPa read high on average (sd 2.0) before, +3.68 (sd 2.4)
+    # after; copies at sqrt(2) times the noise see (sqrt 2 - 1) of a bias that grows as the
+    # noise, so a noisy maximum is only partly corrected, and never over-corrected
+    assert np.mean(raw) > 4.0
+    assert 0.0 < np.mean(corrected) < 0.7 * np.mean(raw)
+    rms = lambda e: math.sqrt(np.mean(np.square(e)))  # noqa: E731
+    assert rms(corrected) < rms(raw)
+
+
+def test_the_noise_carries_the_bias_estimates_own_scatter(monkeypatch):
+    test, _ = make_synthetic_test(SyntheticSpec(noise_std=NOISE, seed=2))
+    spreads = []
+    real_nanstd = np.nanstd
+
+    def recording(a, axis=None):
+        out = real_nanstd(a, axis=axis)
+        spreads.append(out)
+        return out
+
+    monkeypatch.setattr(D.np, "nanstd", recording)
+    measured = D.measure_waveform_test(test, seed=2)
+    assert measured.noise == pytest.approx(spreads[-1] * math.sqrt(1 + 1 / D.BOOTSTRAP),
+                                           nan_ok=True)
