@@ -805,8 +805,11 @@ class FurtherCauses:
     def causes(self) -> list:
         return [self.first] + ([self.second] if self.second != "none" else [])
 
-    def last_turn(self, name: str) -> Stage | None:
-        return next((t for t in reversed(self.turns) if name in t.fits), None)
+    def last_fit(self, name: str) -> Stage | None:
+        """The stage of the latest fit of a cause: its last turn of the joint fit, else the
+        second stage (a joint fit whose first turn did not move the first cause leaves the
+        second where the second stage fitted it)."""
+        return next((t for t in reversed([*self.stages]) if name in t.fits), None)
 
     @property
     def stages(self) -> list:
@@ -1245,9 +1248,9 @@ def causes_entries(tests, cause: str, parameters: dict, further: FurtherCauses |
     if len(further.causes) == 2:
         joint = {}
         for name in further.causes:
-            turn = further.last_turn(name)
-            joint[name] = dict(parameter_entry(CANDIDATES[name], turn.fits[name]),
-                               held=dict(turn.held[name]))
+            stage = further.last_fit(name)
+            joint[name] = dict(parameter_entry(CANDIDATES[name], stage.fits[name]),
+                               held=dict(stage.held[name]), fitted_in=stage.label)
         last = further.turns[-1]
         (name, fit), = last.fits.items()
         entries["joint_parameters"] = {n: e["value"] for n, e in joint.items()}

@@ -7,6 +7,7 @@ import json
 import math
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -147,8 +148,6 @@ def test_max_causes_must_be_1_or_2(tmp_path):
 
 
 def test_the_studys_report_names_both_causes(tmp_path, fake):
-    from types import SimpleNamespace
-
     from peri_shpb.study import diagnose_data
     from peri_shpb.study_report import diagnosis_section
     truth = {"rate_gc_linear": 30.0, "specimen_modulus": 350.0}
@@ -185,3 +184,35 @@ def test_a_known_property_of_the_set_up_is_part_of_the_baseline(tmp_path, fake):
 def test_baseline_effects_are_checked(tmp_path, kwargs, message):
     with pytest.raises(Exception, match=message):
         diagnose(tmp_path, tmp_path / "out", **kwargs)
+
+
+def test_a_joint_fit_that_stops_at_its_first_turn_keeps_the_second_cause_of_the_second_stage():
+    # the first turn did not move the first cause: the second stays where the second stage
+    # fitted it, and the report must say so (a CI pair once failed here)
+    from peri_shpb.diagnose import FurtherCauses, Stage, causes_entries
+    from peri_shpb.selection import fit_extension
+
+    def stage(label, name, centre, held):
+        measured, sigma = np.array([[100.0], [200.0]]), np.array([[1.0], [2.0]])
+        us = [centre - 0.1, centre, centre + 0.1]
+        feats = [measured * (1 + 0.5 * (u - centre) ** 2) for u in us]
+        fit = fit_extension(name, us, feats, measured, sigma, np.array([50.0, 50.0]), dof=1)
+        return Stage(label, {name: held}, {**held, name: 1.0}, {name: fit},
+                     {name: dict(zip(us, feats))}, np.array([50.0, 50.0]))
+
+    second = stage("second cause", "specimen_modulus", math.log(350.0),
+                   {"rate_gc_linear": 30.0})
+    turn = stage("joint fit, turn 1", "rate_gc_linear", math.log(30.0),
+                 {"specimen_modulus": 350.0})
+    further = FurtherCauses("rate_gc_linear", second, "specimen_modulus", "significant",
+                            turns=[turn], stopped="converged after 1 turn(s)")
+    tests = [SimpleNamespace(kind="summary", values=np.array([100.0])),
+             SimpleNamespace(kind="summary", values=np.array([200.0]))]
+    entries = causes_entries(tests, "rate_gc_linear",
+                             {"rate_gc_linear": {"value": 29.0}}, further, 2)
+    assert entries["causes"] == ["rate_gc_linear", "specimen_modulus"]
+    joint = entries["joint"]["parameters"]
+    assert joint["specimen_modulus"]["fitted_in"] == "second cause"
+    assert joint["rate_gc_linear"]["fitted_in"] == "joint fit, turn 1"
+    assert entries["joint_parameters"]["specimen_modulus"] == pytest.approx(350.0, rel=1e-6)
+    assert entries["joint_parameters"]["rate_gc_linear"] == pytest.approx(30.0, rel=1e-6)
