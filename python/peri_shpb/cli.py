@@ -366,6 +366,9 @@ def add_study_command(subparsers):
     parser.add_argument("--surrogate", action="store_true",
                         help="with --diagnose: the diagnosis reads the rows off a Gaussian-"
                              "process surrogate of the runs (diagnose --surrogate)")
+    parser.add_argument("--max-causes", type=int, default=2, choices=(1, 2), metavar="N",
+                        help="with --diagnose: 1 stops the diagnosis at the first cause "
+                             "(diagnose --max-causes; default 2)")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.set_defaults(handler=run_study_command)
 
@@ -382,6 +385,7 @@ def run_study_command(args) -> int:
                                    rates=args.rates, ranks=args.np, jobs=args.jobs,
                                    quiet=args.quiet, figures=not args.no_figures,
                                    diagnose=args.diagnose, surrogate=args.surrogate,
+                                   max_causes=args.max_causes,
                                    **discretisation_arguments(args)))
     fit = study["fit"]
     print(f"G_dc = ({fit['a_J_m2_s']:.2f} +- {fit['sigma_a']:.2f}) rate + "

@@ -499,6 +499,7 @@ class StudyOptions:
     figures: bool = True
     diagnose: str | None = None      # resolution of a diagnosis of the data (None: none)
     surrogate: bool = False          # the diagnosis reads its rows off the surrogate
+    max_causes: int = 2              # the diagnosis's (diagnose --max-causes)
     horizon: float | None | str = RESOLUTION_HORIZON   # m; None: 3 spacings
     contact: str = DEFAULT_CONTACT              # bar-specimen contact (simulate.CONTACTS)
 
@@ -531,7 +532,8 @@ def diagnose_data(out: Path, tests: list, options: StudyOptions, jobs: int) -> d
     write_summary(data / "tests.csv", [t.rate for t in tests], [t.peak_MPa for t in tests])
     result = diagnose(data, out / "diagnosis", resolution=options.diagnose, nranks=options.ranks,
                       jobs=jobs, quiet=options.quiet, horizon=options.horizon,
-                      contact=options.contact, surrogate=options.surrogate)
+                      contact=options.contact, surrogate=options.surrogate,
+                      max_causes=options.max_causes)
     return {key: result[key] for key in ("cause", "causes", "joint_parameters",
                                          "second_cause", "parameters", "error_before",
                                          "error_after", "gain",
