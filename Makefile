@@ -19,8 +19,10 @@ setup:
 # m = 4, where the calibrated G_c has converged to 2-5%) for the study of doc/study.rst
 RESOLUTION ?= quick
 
+# the diagnosis stops at its first cause: on Table 2 the surrogate's search for a second
+# (each value held makes new families of runs) costs more than the whole first run
 run: setup
-	@bin/peri-shpb study --out out/study --resolution $(RESOLUTION) --diagnose quick --surrogate
+	@bin/peri-shpb study --out out/study --resolution $(RESOLUTION) --diagnose quick --surrogate --max-causes 1
 	@echo "report: out/study/report.md"
 
 test: setup

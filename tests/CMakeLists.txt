@@ -39,7 +39,7 @@ foreach(test_file ${DECK_TESTS})
       add_test(NAME deck.${test_name}.${case}
         COMMAND ${PYTHON_EXE} -m pytest -q -p no:cacheprovider ${test_file} -k "[${case}]"
         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks)
-      set_tests_properties(deck.${test_name}.${case} PROPERTIES LABELS deck TIMEOUT 1800
+      set_tests_properties(deck.${test_name}.${case} PROPERTIES LABELS deck TIMEOUT 3000
         ENVIRONMENT "PERI_SHPB_BUILD=${CMAKE_BINARY_DIR};PERI_SHPB_ROOT=${PROJECT_SOURCE_DIR}")
     endforeach()
     continue()

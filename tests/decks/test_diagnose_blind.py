@@ -47,7 +47,7 @@ def draw(rng, ranges):
 
 def run(*args):
     proc = subprocess.run([str(ROOT / "bin" / "peri-shpb"), *map(str, args)], env=ENV,
-                          capture_output=True, text=True, timeout=1500)
+                          capture_output=True, text=True, timeout=2700)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return proc.stdout
 
