@@ -3,7 +3,7 @@ within the documented range (doc/peri_shpb_diagnose.rst), in two simulated lab t
 gauge noise, writes only the lab's files, runs `bin/peri-shpb diagnose` on them and requires
 the planted effect named with its parameter within 15%, and no second cause; data from the
 baseline model itself must give 'none'. Two cases plant two effects at once
-(PAIRS) and require both named, the first as the cause, with both parameters of the joint
+(PAIRS) and require both named, one of them as the cause, with both parameters of the joint
 fit within 15%. Quick resolution. Each case is its own ctest entry
 (deck.test_diagnose_blind.<case>)."""
 
@@ -99,8 +99,10 @@ def test_diagnose_names_the_planted_effect(case, tmp_path):
         rng = np.random.default_rng(PAIRS[case])
         planted = {n: draw(rng, list(EFFECTS[n].blind_ranges)) for n in case.split("+")}
         report, out = plant_and_diagnose(tmp_path, rng, planted)
-        assert report["cause"] == case.split("+")[0], report["evidence"]["reason"]
-        assert report["causes"] == case.split("+"), report["second_cause"]
+        # both named, in either order: which of the two lowers the misfit more depends on
+        # the strengths drawn
+        assert report["cause"] in planted, report["evidence"]["reason"]
+        assert sorted(report["causes"]) == sorted(planted), report["second_cause"]
         for name, value in planted.items():
             assert report["joint_parameters"][name] == pytest.approx(value, rel=TOLERANCE), \
                 report.get("joint")

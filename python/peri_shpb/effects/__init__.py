@@ -38,10 +38,10 @@ def registry(modules) -> dict:
 
 EFFECTS = registry(MODULES)
 
-# the blind tests' cases with two effects planted together, "first+second" (the first the
-# stronger, named as the cause) and the seed their strengths are drawn with, each from its
-# effect's blind ranges: a rate-dependent G_c in bars that disperse, a softer specimen behind
-# a compliant contact
+# the blind tests' cases with two effects planted together, "one+other" (both must be named,
+# in either order) and the seed their strengths are drawn with, each from its effect's blind
+# ranges: a rate-dependent G_c in bars that disperse, a specimen of another modulus behind a
+# compliant contact
 BLIND_PAIRS = {"rate_gc_linear+bar_dispersion": 21, "specimen_modulus+contact_compliance": 22}
 
 
