@@ -847,6 +847,8 @@ def further_causes(cause: str, names: list, first: Stage, run_stage, say, measur
     second_stage = run_stage("second cause", others, lambda n: dict(held), dict(held),
                              refit=refit)
     second, reason = select_cause(list(second_stage.fits.values()))
+    # the reference of this stage is the first cause's model, not the baseline
+    reason = reason.replace("of the baseline misfit", f"of the misfit with {cause} alone")
     further = FurtherCauses(cause, second_stage, second, reason)
     if second == "none":
         return further
