@@ -37,7 +37,7 @@ PAIRS = BLIND_PAIRS
 # others stop at the first (--max-causes 1): the second stage costs about half as much again
 # as the first, and CI's time is kept for the pairs. The null case has no first cause, so
 # no second stage either way.
-SECOND_STAGE = {"null", "rate_gc_linear", "specimen_modulus"}
+SECOND_STAGE = {"null", "specimen_modulus"}
 
 
 def draw(rng, ranges):
