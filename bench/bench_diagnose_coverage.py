@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import subprocess
 import sys
 import time
@@ -33,12 +32,11 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
-from peri_shpb.effects import EFFECTS  # noqa: E402
+from peri_shpb.effects import EFFECTS, GC_LAWS, blind_strength  # noqa: E402
 from peri_shpb.selection import SIGNIFICANT_DELTA_CHI2  # noqa: E402
 
 CLI = ROOT / "bin" / "peri-shpb"
 AMPLITUDES = (250e6, 400e6)
-RATE_LAWS = {"rate_gc_linear", "rate_gc_power"}
 
 
 def run(*args):
@@ -48,11 +46,6 @@ def run(*args):
                          f"{proc.stderr[-2000:]}")
 
 
-def draw(rng, ranges) -> float:
-    lo, hi = ranges[rng.integers(len(ranges))]
-    return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
-
-
 def cases(count: int, nulls: int, seed: int, names: list) -> list:
     """[(label, effect or None, planted value or None, seed)]: the effects in turn, then the
     null sets."""
@@ -60,7 +53,7 @@ def cases(count: int, nulls: int, seed: int, names: list) -> list:
     for k in range(count):
         name = names[k % len(names)]
         rng = np.random.default_rng([seed, k])
-        out.append((f"case-{k + 1}", name, draw(rng, list(EFFECTS[name].blind_ranges)),
+        out.append((f"case-{k + 1}", name, blind_strength(rng, name),
                     int(rng.integers(1 << 30))))
     for k in range(nulls):
         rng = np.random.default_rng([seed, 1000 + k])
@@ -161,7 +154,7 @@ def main() -> int:
                     f"{nulls[-1]['largest_scaled_drop']:.1f}")
         else:
             entry = report["parameters"][name]
-            allowed = RATE_LAWS if name in RATE_LAWS else {name}
+            allowed = GC_LAWS if name in GC_LAWS else {name}
             p = pull(name, value, entry)
             rows.append({"case": label, "effect": name, "planted": value,
                          "fitted": entry["value"], "uncertainty": entry["uncertainty"],

@@ -41,8 +41,8 @@ from .errors import PeriShpbError, ReductionError
 from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
 from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, FirstOrderRefit, fit_extension,
-                        minimise,
-                        misfit, out_of_reach, relative_scatter_about_line, select_cause)
+                        minimise, misfit, out_of_reach, relative_scatter_about_line,
+                        select_cause)
 from .simulate import (BASELINE_GC, BASELINE_MATERIAL, DEFAULT_CONTACT, EFFECTS,
                        RESOLUTION_HORIZON, default_tmax, discretisation_tag,
                        discretisation_variables, resolve_horizon, run_once, simulate,
@@ -729,7 +729,7 @@ def search(candidate: Search, tests: list, baseline: np.ndarray, measured, sigma
         feats = stack(simulator.evaluate(tests, {**held, candidate.name: value}))
         if refit is not None:
             feats, shifts[u] = refit.apply(feats)
-        total = sum(misfit(feats[k], measured[k], sigma[k]) for k in range(len(tests)))
+        total = float(misfits_per_test(feats, measured, sigma).sum())
         with lock:
             evaluated[u] = feats
             count = len(evaluated)
@@ -778,13 +778,14 @@ JOINT_TURNS = 3
 @dataclass
 class Stage:
     """The searches of one stage of a diagnosis: each effect of `held` searched beside the
-    effects held with it, against the model `reference_effects` (misfit per test
-    chi2_reference)."""
+    effects held with it, against the model `reference_effects` (its features [test,
+    feature] `reference`, misfit per test chi2_reference)."""
     label: str
     held: dict                # searched name -> the effects held beside it
     reference_effects: dict
     fits: dict
     evaluations: dict         # name -> {u: features [test, feature]}
+    reference: np.ndarray
     chi2_reference: np.ndarray
     refit: FirstOrderRefit | None = None         # the held cause re-fitted to first order
     stds: list = field(default_factory=list)    # the surrogate's reads, for the report
@@ -809,7 +810,7 @@ class FurtherCauses:
         """The stage of the latest fit of a cause: its last turn of the joint fit, else the
         second stage (a joint fit whose first turn did not move the first cause leaves the
         second where the second stage fitted it)."""
-        return next((t for t in reversed([*self.stages]) if name in t.fits), None)
+        return next((t for t in reversed(self.stages) if name in t.fits), None)
 
     @property
     def stages(self) -> list:
@@ -821,9 +822,8 @@ def evaluated_value(stage: Stage, name: str) -> float:
     return CANDIDATES[name].to_value(stage.fits[name].best_u)
 
 
-def further_causes(cause: str, names: list, first: Stage, run_stage, say, measured=None,
-                   sigma=None, turns: int = JOINT_TURNS, base: dict | None = None
-                   ) -> FurtherCauses:
+def further_causes(cause: str, names: list, first: Stage, run_stage, say, measured, sigma,
+                   turns: int = JOINT_TURNS, base: dict | None = None) -> FurtherCauses:
     """A second cause: every other effect that can act beside `cause` is searched with
     `cause` held at its best evaluation and re-fitted to first order at each evaluation
     (selection.FirstOrderRefit, from the first stage's runs), against that model; the
@@ -1110,7 +1110,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
             for n, f in futures.items():
                 fits[n], evaluations[n] = f.result()
         stage = Stage(label, {n: held_of(n) for n in searched}, dict(reference_effects),
-                      fits, evaluations, chi2_ref, refit=refit)
+                      fits, evaluations, reference, chi2_ref, refit=refit)
         if simulator.surfaces is not None and summary is not None:
             reread(stage)
         return stage
@@ -1122,8 +1122,8 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
             features = stack(simulator.read(tests, effects))
             return (features, 0.0) if stage.refit is None else stage.refit.apply(features)
 
-        stage.chi2_reference = misfits_per_test(read(stage.reference_effects)[0], measured,
-                                                sigma)
+        stage.reference = read(stage.reference_effects)[0]
+        stage.chi2_reference = misfits_per_test(stage.reference, measured, sigma)
         for n, held in stage.held.items():
             candidate = CANDIDATES[n]
             shifts, evaluations = {}, {}
@@ -1141,8 +1141,8 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
 
     first = run_stage("", names, lambda n: dict(base), dict(base))
     if simulator.surfaces is not None and summary is not None:
-        baseline = stack(simulator.read(tests, base))
-        chi2_base = misfits_per_test(baseline, measured, sigma)
+        # the first stage's reference is the baseline, read again with its evaluations
+        baseline, chi2_base = first.reference, first.chi2_reference
         error_before = feature_errors(tests, baseline)
         say(f"every evaluation read again off the final surfaces: baseline misfit "
             f"{chi2_base.sum():.1f}")

@@ -175,6 +175,12 @@ def _pct(entry, key):
     return "-" if entry is None else f"{entry[key]:.1f}%"
 
 
+def parameter_text(entry: dict) -> str:
+    """A fitted parameter of report.json as the tables show it: value ± uncertainty unit."""
+    unc = "" if entry["uncertainty"] is None else f" ± {entry['uncertainty']:.3g}"
+    return f"{entry['value']:.4g}{unc} {entry['unit']}"
+
+
 def second_cause_lines(result: dict) -> list:
     """The report's section on the second cause and the joint fit."""
     second = result.get("second_cause")
@@ -193,17 +199,13 @@ def second_cause_lines(result: dict) -> list:
               "significant |", "|---|---|---|---|---|---|"]
     for name, entry in second["parameters"].items():
         ext = second["extensions"][name]
-        unc = "" if entry["uncertainty"] is None else f" ± {entry['uncertainty']:.3g}"
-        lines.append(f"| {name} | {entry['value']:.4g}{unc} {entry['unit']} | "
+        lines.append(f"| {name} | {parameter_text(entry)} | "
                      f"{ext['misfit_fitted']:.1f} | {ext['scaled_misfit_drop']:.1f} | "
                      f"{100 * ext['heldout_gain']:.1f}% | "
                      f"{'yes' if ext['significant'] else 'no'} |")
     joint = result.get("joint")
     if joint:
-        values = ", ".join(
-            f"{n} = {e['value']:.4g}"
-            + ("" if e["uncertainty"] is None else f" ± {e['uncertainty']:.3g}")
-            + f" {e['unit']}" for n, e in joint["parameters"].items())
+        values = ", ".join(f"{n} = {parameter_text(e)}" for n, e in joint["parameters"].items())
         lines += ["", f"Joint fit of {' and '.join(result['causes'])}: {values}; misfit "
                       f"{joint['misfit']:.1f} ({joint['stopped']}; {joint['uncertainty_note']})."]
     return lines + [""]
@@ -233,9 +235,8 @@ def markdown(result: dict, wave_figures=()) -> str:
     base = sum(ev["baseline_misfit_per_test"].values())
     for name, entry in result["parameters"].items():
         ext = ev["extensions"][name]
-        unc = "" if entry["uncertainty"] is None else f" ± {entry['uncertainty']:.3g}"
         bound = " (at bound)" if entry["at_bound"] else ""
-        lines.append(f"| {name} | {entry['value']:.4g}{unc} {entry['unit']}{bound} | "
+        lines.append(f"| {name} | {parameter_text(entry)}{bound} | "
                      f"{ext['misfit_fitted']:.1f} (baseline {base:.1f}) | "
                      f"{ext['scaled_misfit_drop']:.1f} | {ext['heldout_misfit']:.1f} | "
                      f"{100 * ext['heldout_gain']:.1f}% | "

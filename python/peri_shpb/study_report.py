@@ -605,7 +605,7 @@ def diagnosis_section(d: dict) -> str:
     md = [f"## 8. Diagnosis of the data ({d['resolution']} resolution)", "",
           f"`bin/peri-shpb diagnose` on these tests (summary rows: peaks only) names the cause "
           f"**{d['cause']}**: {d['reason']}. Full report: [{d['report']}]({d['report']}).", ""]
-    from .diagnose_report import inertia_share_sentence, search_sentence
+    from .diagnose_report import inertia_share_sentence, parameter_text, search_sentence
     share = d.get("inertia_share_of_rate_effect")
     if share is not None:
         md += [inertia_share_sentence(share), ""]
@@ -621,8 +621,7 @@ def diagnosis_section(d: dict) -> str:
     rows = []
     for name, p in d["parameters"].items():
         e = d["extensions"][name]
-        unc = "" if p["uncertainty"] is None else f" ± {p['uncertainty']:.3g}"
-        rows.append([name, f"{p['value']:.4g}{unc} {p['unit']}", f"{e['misfit_fitted']:.1f}",
+        rows.append([name, parameter_text(p), f"{e['misfit_fitted']:.1f}",
                      f"{e['scaled_misfit_drop']:.1f}", f"{100 * e['heldout_gain']:.1f}%",
                      "yes" if e["significant"] else "no"])
     md += [table(["extension", "fitted parameter", "misfit", "drop (scaled)", "held-out gain",

@@ -8,7 +8,6 @@ fit within 15%. Quick resolution. Each case is its own ctest entry
 (deck.test_diagnose_blind.<case>)."""
 
 import json
-import math
 import subprocess
 import sys
 from pathlib import Path
@@ -19,12 +18,11 @@ import pytest
 from lmprun import ENV, ROOT
 
 sys.path.insert(0, str(ROOT / "python"))
-from peri_shpb.effects import BLIND_PAIRS, EFFECTS  # noqa: E402
+from peri_shpb.effects import BLIND_PAIRS, EFFECTS, GC_LAWS, blind_strength  # noqa: E402
 
 PEAK_AMPLITUDES = (250e6, 400e6)      # two strikes: two strain rates
 NOISE = 0.01
 TOLERANCE = 0.15
-RATE_LAWS = {"rate_gc_linear", "rate_gc_power"}
 
 # name: (seed, ranges the strength is drawn from, log-uniform over their union); the
 # effects' from their entries in the registry (python/peri_shpb/effects), so that a new
@@ -38,11 +36,6 @@ PAIRS = BLIND_PAIRS
 # as the first, and CI's time is kept for the pairs. The null case has no first cause, so
 # no second stage either way.
 SECOND_STAGE = {"null", "specimen_modulus"}
-
-
-def draw(rng, ranges):
-    lo, hi = ranges[rng.integers(len(ranges))]
-    return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
 
 
 def run(*args):
@@ -97,7 +90,7 @@ def plant_and_diagnose(tmp_path, rng, planted: dict, max_causes: int = 2
 def test_diagnose_names_the_planted_effect(case, tmp_path):
     if case in PAIRS:
         rng = np.random.default_rng(PAIRS[case])
-        planted = {n: draw(rng, list(EFFECTS[n].blind_ranges)) for n in case.split("+")}
+        planted = {n: blind_strength(rng, n) for n in case.split("+")}
         report, out = plant_and_diagnose(tmp_path, rng, planted)
         # both named, in either order: which of the two lowers the misfit more depends on
         # the strengths drawn
@@ -109,7 +102,7 @@ def test_diagnose_names_the_planted_effect(case, tmp_path):
         return
     seed, ranges = CASES[case]
     rng = np.random.default_rng(seed)
-    planted = None if ranges is None else draw(rng, ranges)
+    planted = None if ranges is None else blind_strength(rng, case)
     report, out = plant_and_diagnose(tmp_path, rng, {} if planted is None else {case: planted},
                                      max_causes=2 if case in SECOND_STAGE else 1)
     found = report["parameters"]
@@ -117,7 +110,7 @@ def test_diagnose_names_the_planted_effect(case, tmp_path):
         assert report["cause"] == "none", report["evidence"]["reason"]
         assert report["causes"] == []
         return
-    allowed = RATE_LAWS if case in RATE_LAWS else {case}
+    allowed = GC_LAWS if case in GC_LAWS else {case}
     assert report["cause"] in allowed, report["evidence"]["reason"]
     assert found[case]["value"] == pytest.approx(planted, rel=TOLERANCE), found
     # one effect planted: no second cause (searched only in the SECOND_STAGE cases)

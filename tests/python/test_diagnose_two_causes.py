@@ -137,7 +137,7 @@ def test_a_cause_nothing_can_join_ends_the_search(tmp_path):
     class Only:
         fits = {}
     result = further_causes("rate_gc_linear", ["rate_gc_linear", "rate_gc_power"], Only,
-                            None, print)
+                            None, print, None, None)
     assert result.causes == ["rate_gc_linear"] and result.second_stage is None
     assert "no other extension can act beside rate_gc_linear" in result.reason
 
@@ -198,7 +198,7 @@ def test_a_joint_fit_that_stops_at_its_first_turn_keeps_the_second_cause_of_the_
         feats = [measured * (1 + 0.5 * (u - centre) ** 2) for u in us]
         fit = fit_extension(name, us, feats, measured, sigma, np.array([50.0, 50.0]), dof=1)
         return Stage(label, {name: held}, {**held, name: 1.0}, {name: fit},
-                     {name: dict(zip(us, feats))}, np.array([50.0, 50.0]))
+                     {name: dict(zip(us, feats))}, measured, np.array([50.0, 50.0]))
 
     second = stage("second cause", "specimen_modulus", math.log(350.0),
                    {"rate_gc_linear": 30.0})

@@ -9,6 +9,8 @@ tables (tools/effects_doc.py) are generated from it.
 
 from __future__ import annotations
 
+import math
+
 from . import bar_dispersion, contact_compliance, rate_gc_linear, rate_gc_power, specimen_modulus
 from ._base import BASELINE_GC, BASELINE_MATERIAL, Discrepancy, Effect, Search
 
@@ -45,13 +47,26 @@ EFFECTS = registry(MODULES)
 BLIND_PAIRS = {"rate_gc_linear+bar_dispersion": 21, "specimen_modulus+contact_compliance": 22}
 
 
+# the laws of G_c: a blind test of one is passed when either is named (they need not be told
+# apart), and no two act in one run
+GC_LAWS = frozenset(n for n, e in EFFECTS.items() if e.gc_at_rate is not None)
+
+
+def blind_strength(rng, name: str) -> float:
+    """A blind test's strength of effect `name`: one of its blind ranges drawn with `rng`,
+    then a value log-uniform within it (the blind tests' and the coverage benchmark's)."""
+    ranges = EFFECTS[name].blind_ranges
+    lo, hi = ranges[rng.integers(len(ranges))]
+    return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+
+
 def clash(names) -> str | None:
     """Why these effects cannot act in one run, or None: two laws of G_c (gc_at_rate) would
     each set G_c."""
-    laws = sorted(n for n in names if EFFECTS[n].gc_at_rate is not None)
+    laws = sorted(n for n in names if n in GC_LAWS)
     if len(laws) > 1:
         return f"{' and '.join(laws)} both set G_c: use one"
     return None
 
 __all__ = ["BASELINE_GC", "BASELINE_MATERIAL", "BLIND_PAIRS", "Discrepancy", "EFFECTS", "Effect",
-           "MODULES", "Search", "clash", "registry"]
+           "GC_LAWS", "MODULES", "Search", "blind_strength", "clash", "registry"]
