@@ -175,7 +175,6 @@ class FirstOrderRefit:
         feats = np.asarray(features, dtype=float)          # [evaluation, test, feature]
         nearest = np.argsort(np.abs(us - u_held))[:3]
         x = us[nearest] - u_held
-        self.u_held = float(u_held)
         self.span = (float(us.min() - u_held), float(us.max() - u_held))
         if len(nearest) < 2 or np.ptp(x) <= 0:
             self.slope = np.zeros(feats.shape[1:])
