@@ -172,3 +172,14 @@ def test_lab_noise_is_the_documented_fraction_and_drops_the_nominal_rate():
     assert level == pytest.approx(0.01 * np.max(np.abs(clean.incident_bar_strain)), rel=0.2)
     assert noisy.setup.strain_rate_per_s is None
     assert np.array_equal(noisy.time_s, clean.time_s)
+
+
+@pytest.mark.parametrize("command", [["study", "--out", "OUT", "--diagnose", "quick"],
+                                     ["diagnose", "DATA", "--out", "OUT"]])
+def test_max_causes_other_than_1_or_2_is_refused(tmp_path, capsys, command):
+    args = [str(tmp_path / a) if a in ("OUT", "DATA") else a for a in command]
+    with pytest.raises(SystemExit) as stop:
+        cli.main([*args, "--max-causes", "3"])
+    assert stop.value.code == 2
+    assert "--max-causes: invalid choice: 3 (choose from 1, 2)" in capsys.readouterr().err
+    assert not (tmp_path / "OUT").exists()
