@@ -39,7 +39,18 @@ foreach(test_file ${DECK_TESTS})
       add_test(NAME deck.${test_name}.${case}
         COMMAND ${PYTHON_EXE} -m pytest -q -p no:cacheprovider ${test_file} -k "[${case}]"
         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks)
+      # the longest first (ctest runs by descending COST when it has no timings of its own,
+      # as in a fresh clone), so that no long case starts last and runs alone: a pair took
+      # 990-1510 s in CI, a single effect 370-560 s, the null case 300 s
+      if(case MATCHES "\\+")
+        set(cost 1500)
+      elseif(case STREQUAL "null")
+        set(cost 300)
+      else()
+        set(cost 550)
+      endif()
       set_tests_properties(deck.${test_name}.${case} PROPERTIES LABELS deck TIMEOUT 3000
+        COST ${cost}
         ENVIRONMENT "PERI_SHPB_BUILD=${CMAKE_BINARY_DIR};PERI_SHPB_ROOT=${PROJECT_SOURCE_DIR}")
     endforeach()
     continue()
@@ -47,6 +58,10 @@ foreach(test_file ${DECK_TESTS})
   add_test(NAME deck.${test_name}
     COMMAND ${PYTHON_EXE} -m pytest -q -p no:cacheprovider ${test_file}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks)
+  # the quick forms of the benchmarks take about 640 s together
+  if(test_name STREQUAL "test_perf_benches")
+    set_tests_properties(deck.${test_name} PROPERTIES COST 640)
+  endif()
   set_tests_properties(deck.${test_name} PROPERTIES LABELS deck TIMEOUT 1200
     ENVIRONMENT "PERI_SHPB_BUILD=${CMAKE_BINARY_DIR};PERI_SHPB_ROOT=${PROJECT_SOURCE_DIR}")
 endforeach()
