@@ -144,7 +144,9 @@ def main() -> int:
     start = time.time()
     print(f"{args.cases} planted cases and {args.nulls} null sets, 2 tests each, "
           f"{100 * args.noise:g}% gauge noise, quick resolution", flush=True)
+    made = 0              # cases diagnosed in this call: the pace leaves out reused ones
     for k, (label, name, value, seed) in enumerate(todo):
+        reused = (args.out / label / "diagnosis" / "report.json").exists()
         report = diagnose_case(args.out / label, name, value, seed, args.noise,
                                args.max_evaluations, args.candidates)
         if name is None:
@@ -166,8 +168,10 @@ def main() -> int:
                     f"{sigma} {entry['unit']}, pull "
                     f"{'-' if p is None else f'{p:+.2f}'}, cause {report['cause']}")
         elapsed = time.time() - start
-        left = elapsed / (k + 1) * (len(todo) - k - 1)
-        print(f"[{elapsed / 60:5.1f} min, about {left / 60:.0f} min left] {line}", flush=True)
+        made += not reused
+        left = f"about {elapsed / made * (len(todo) - k - 1) / 60:.0f} min left" if made \
+            else "reused"
+        print(f"[{elapsed / 60:5.1f} min, {left}] {line}", flush=True)
     summary = summarise(rows, nulls)
     (args.out / "coverage.json").write_text(json.dumps(
         {"summary": summary, "cases": rows, "nulls": nulls}, indent=2) + "\n")
