@@ -430,6 +430,7 @@ def run_compare(args) -> int:
 
 def add_diagnose_command(subparsers):
     from .diagnose import CANDIDATES
+    from .selection import SUMMARY_NOISE
     from .simulate import EFFECTS
 
     library = "; ".join(f"{n} ({EFFECTS[n].unit}, searched in {c.bounds[0]:g}-{c.bounds[1]:g})"
@@ -468,6 +469,11 @@ def add_diagnose_command(subparsers):
                         help="2 (the default): after the first cause, every other extension "
                              "is searched beside it for a second significant one, and the "
                              "two are fitted jointly; 1: the first cause only")
+    parser.add_argument("--summary-noise", choices=list(SUMMARY_NOISE), default="line",
+                        help="a summary table's noise: the scatter of its peaks about a "
+                             "straight line in the rate (line, the default), or about the "
+                             "line through each peak's neighbours, which assumes no rate law "
+                             "(local); the report gives both")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     parser.add_argument("--jobs", type=int, help="runs at a time (default: cores / ranks)")
     parser.set_defaults(handler=run_diagnose)
@@ -482,7 +488,7 @@ def run_diagnose(args) -> int:
                       max_evaluations=args.max_evaluations, thorough=args.thorough,
                       surrogate=args.surrogate, max_causes=args.max_causes,
                       baseline_effects=parse_effects(args.baseline_effect),
-                      **discretisation_arguments(args))
+                      summary_noise=args.summary_noise, **discretisation_arguments(args))
     causes = " and ".join(report["causes"]) or "none"
     print(f"cause: {report['cause']} (causes: {causes}); {args.out / 'report.md'}")
     return 0

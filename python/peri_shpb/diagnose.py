@@ -8,7 +8,8 @@ extension of the model explains it, and how much that gains on held-out tests.
    transmitted waves at the specimen faces averaged in WAVE_BINS windows of the loading);
    their measurement noise is estimated from the data (the quiet part of each gauge record
    before the pulse, propagated through the reduction by adding noise of that size again
-   and re-reducing; for a summary table, the scatter of its peaks about a line in the rate).
+   and re-reducing; for a summary table, the scatter of its peaks about a line in the rate,
+   or with --summary-noise local about their neighbours).
 3. Each candidate effect of simulate.EFFECTS is fitted by a one-parameter search of the
    misfit (selection.py), each evaluation being one simulation of every test.
 4. The cause is the significant extension with the largest held-out (leave-one-out) gain,
@@ -40,8 +41,8 @@ from .effects import Discrepancy, Search, clash
 from .errors import PeriShpbError, ReductionError
 from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
-from .selection import (SIGNIFICANT_DELTA_CHI2, ExtensionFit, FirstOrderRefit, fit_extension,
-                        minimise, misfit, out_of_reach, relative_scatter_about_line,
+from .selection import (SIGNIFICANT_DELTA_CHI2, SUMMARY_NOISE, SUMMARY_NOISE_HOW, ExtensionFit,
+                        FirstOrderRefit, fit_extension, minimise, misfit, out_of_reach,
                         select_cause)
 from .simulate import (BASELINE_GC, BASELINE_MATERIAL, DEFAULT_CONTACT, EFFECTS,
                        RESOLUTION_HORIZON, default_tmax, discretisation_tag,
@@ -222,12 +223,15 @@ def measure_waveform_test(test, seed: int, say=None) -> MeasuredTest:
                         test.path, noise, incident_peak, bias)
 
 
-def measure_summary(summary) -> tuple[list, float, str]:
+def measure_summary(summary, estimator: str = "line") -> tuple[list, float, str, dict]:
+    """The summary rows as tests, with the relative noise of their peaks estimated from the
+    table by `estimator` (selection.SUMMARY_NOISE); also every estimator's value, for the
+    report."""
     rates = np.asarray(summary.strain_rate_per_s, dtype=float)
     peaks = np.asarray(summary.peak_stress_MPa, dtype=float)
-    scatter = relative_scatter_about_line(rates, peaks)
-    how = (f"scatter of the {rates.size} peaks about a straight line in the strain rate"
-           if scatter is not None else
+    estimates = {name: f(rates, peaks) for name, f in SUMMARY_NOISE.items()}
+    scatter = estimates[estimator]
+    how = (SUMMARY_NOISE_HOW[estimator].format(n=rates.size) if scatter is not None else
            f"fewer than four rows: the documented default of {DEFAULT_SUMMARY_NOISE:.0%}")
     scatter = scatter if scatter is not None else DEFAULT_SUMMARY_NOISE
     rows = []
@@ -236,7 +240,7 @@ def measure_summary(summary) -> tuple[list, float, str]:
         sigma = np.sqrt(noise ** 2 + (MODEL_FLOOR["peak_stress_MPa"] * peak) ** 2)
         rows.append(MeasuredTest(f"summary_{k + 1}", "summary", float(rate), np.array([peak]),
                                  noise, sigma))
-    return rows, scatter, how
+    return rows, scatter, how, estimates
 
 
 # --------------------------------------------------------------------------- runs
@@ -996,11 +1000,15 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              horizon: float | None | str = RESOLUTION_HORIZON,
              contact: str = DEFAULT_CONTACT, thorough: bool = False,
              surrogate: bool = False, max_causes: int = 2,
-             baseline_effects: dict | None = None) -> dict:
+             baseline_effects: dict | None = None, summary_noise: str = "line") -> dict:
     """`baseline_effects`: effects that are part of the baseline model, known properties of
     the set-up (the bars' dispersion for their diameter, say): in every run, and not among
-    the candidates."""
+    the candidates. `summary_noise`: how a summary table's noise is estimated
+    (selection.SUMMARY_NOISE)."""
     check_search(thorough, surrogate)
+    if summary_noise not in SUMMARY_NOISE:
+        raise PeriShpbError(f"--summary-noise must be one of {', '.join(SUMMARY_NOISE)}, not "
+                            f"{summary_noise}")
     if max_causes not in (1, 2):
         raise PeriShpbError(f"--max-causes must be 1 or 2, not {max_causes}")
     horizon = resolve_horizon(resolution, horizon)
@@ -1049,9 +1057,10 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     noise_note = {"waveforms": "standard deviation of each gauge before the incident pulse, "
                                f"propagated through the reduction by {BOOTSTRAP} noisy copies"}
     if summary is not None:
-        rows, scatter, how = measure_summary(summary)
+        rows, scatter, how, estimates = measure_summary(summary, summary_noise)
         tests += rows
-        noise_note["summary"] = {"relative_noise_of_peaks": scatter, "how": how}
+        noise_note["summary"] = {"relative_noise_of_peaks": scatter, "how": how,
+                                 "estimator": summary_noise, "estimates": estimates}
     out = Path(out)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     jobs = jobs or max(1, (os.cpu_count() or 1) // nranks)

@@ -250,8 +250,14 @@ def markdown(result: dict, wave_figures=()) -> str:
     noise = ev["noise"]
     lines.append(f"- waveform tests: {noise['waveforms']}.")
     if "summary" in noise:
-        lines.append(f"- summary rows: {100 * noise['summary']['relative_noise_of_peaks']:.1f}% "
-                     f"of each peak ({noise['summary']['how']}).")
+        summary = noise["summary"]
+        lines.append(f"- summary rows: {100 * summary['relative_noise_of_peaks']:.1f}% "
+                     f"of each peak ({summary['how']}).")
+        others = {n: v for n, v in summary.get("estimates", {}).items()
+                  if n != summary.get("estimator") and v is not None}
+        if others:      # what the other estimators give, so a reader sees what the choice moves
+            lines.append("  Estimated otherwise (`--summary-noise`): " + ", ".join(
+                f"{n} {100 * v:.1f}%" for n, v in others.items()) + ".")
     for t in result["tests"]:
         g = t.get("gauge_noise")
         if g:

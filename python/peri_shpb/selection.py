@@ -336,10 +336,40 @@ def select_cause(fits: list[ExtensionFit]) -> tuple[str, str]:
 def relative_scatter_about_line(x: np.ndarray, y: np.ndarray) -> float | None:
     """RMS relative residual of y about a straight line in x (n - 2 degrees of freedom):
     the noise of a summary table's peaks, estimated from the table itself; None for fewer
-    than four rows."""
+    than four rows. It presupposes a trend that is a line over the whole table, which is
+    the linear rate law's own shape."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if x.size < 4:
         return None
     coeffs = np.polyfit(x, y, 1)
     rel = (y - np.polyval(coeffs, x)) / np.abs(y)
     return float(np.sqrt(np.sum(rel ** 2) / (x.size - 2)))
+
+
+def relative_scatter_local(x: np.ndarray, y: np.ndarray) -> float | None:
+    """Relative noise of y without a model of its trend: the pseudo-residuals of Gasser,
+    Sroka and Jennen-Steinmetz (Biometrika 73, 1986), each point of ln y against the straight
+    line through its two neighbours in x, scaled to the noise's variance,
+    sigma^2 = sum c_i^2 e_i^2 / (n - 2). Only a trend that is smooth on the scale of
+    neighbouring rows is assumed, so no rate law is favoured; rows at one rate (replicates)
+    enter as plain differences. None for fewer than four rows."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.size < 4:
+        return None
+    order = np.argsort(x, kind="stable")
+    x, z = x[order], np.log(np.abs(y[order]))
+    span = x[2:] - x[:-2]
+    # three rows at one rate: the middle one against the mean of the other two
+    a = np.divide(x[2:] - x[1:-1], span, out=np.full(span.shape, 0.5), where=span > 0)
+    b = 1.0 - a
+    e = a * z[:-2] + b * z[2:] - z[1:-1]
+    c2 = 1.0 / (a ** 2 + b ** 2 + 1.0)
+    return float(np.sqrt(np.sum(c2 * e ** 2) / (x.size - 2)))
+
+
+# how diagnose estimates the noise of a summary table's peaks, by name (--summary-noise)
+SUMMARY_NOISE = {"line": relative_scatter_about_line, "local": relative_scatter_local}
+SUMMARY_NOISE_HOW = {
+    "line": "scatter of the {n} peaks about a straight line in the strain rate",
+    "local": "scatter of the {n} peaks about the line through each one's neighbours in the "
+             "strain rate (no rate law assumed)"}
