@@ -42,7 +42,8 @@ from .errors import PeriShpbError, ReductionError
 from .features import FEATURES, features, loading_branch, slope
 from .reduce import ReductionOptions, reduce_test
 from .selection import (SIGNIFICANT_DELTA_CHI2, SUMMARY_NOISE, SUMMARY_NOISE_HOW, ExtensionFit,
-                        FirstOrderRefit, fit_extension, minimise, misfit, out_of_reach,
+                        FirstOrderRefit, fit_extension, feature_slope,
+                        gauss_newton_covariance, minimise, misfit, out_of_reach,
                         select_cause)
 from .simulate import (BASELINE_GC, BASELINE_MATERIAL, DEFAULT_CONTACT, EFFECTS,
                        RESOLUTION_HORIZON, default_tmax, discretisation_tag,
@@ -1264,17 +1265,71 @@ def causes_entries(tests, cause: str, parameters: dict, further: FurtherCauses |
                                held=dict(stage.held[name]), fitted_in=stage.label)
         last = further.turns[-1]
         (name, fit), = last.fits.items()
+        correlation = joint_correlation(tests, further, max(1.0, fit.chi2_fit / fit.dof))
+        for n, entry in joint.items():
+            # each turn fits its cause with the other held: its uncertainty is conditional,
+            # and the marginal one is wider by 1 / sqrt(1 - rho^2)
+            entry["uncertainty_held"] = entry["uncertainty"]
+            widen = correlation["widening"]
+            if entry["uncertainty"] is not None and widen is not None:
+                entry["uncertainty"] = entry["uncertainty"] * widen
         entries["joint_parameters"] = {n: e["value"] for n, e in joint.items()}
         entries["joint"] = {
             "parameters": joint, "misfit": fit.chi2_fit, "stopped": further.stopped,
-            "uncertainty_note": ("each parameter's uncertainty is that of its last turn, "
-                                 "with the other held: it leaves out their correlation"),
+            "correlation": correlation["rho"],
+            "uncertainty_gauss_newton": correlation["sigma"],
+            "uncertainty_note": (
+                "each parameter's uncertainty is that of its last turn, with the other held, "
+                "widened by 1 / sqrt(1 - rho^2) for the correlation rho of the two in the "
+                "Gauss-Newton covariance of the joint fit (the features' derivatives in each "
+                "coordinate from its evaluations nearest the fit)"
+                if correlation["rho"] is not None else
+                "each parameter's uncertainty is that of its last turn, with the other held: "
+                "their correlation could not be estimated (" + correlation["why"] + ")"),
             "turns": [{"effect": n, "held": t.held[n], "start": t.reference_effects[n],
                        "value": CANDIDATES[n].to_value(f.u_fit), "misfit": f.chi2_fit,
                        "evaluations": len(f.coordinate), "search_stopped": f.stopped}
                       for t in further.turns for n, f in t.fits.items()]}
         entries["error_after_causes"] = feature_errors(tests, last.evaluations[name][fit.best_u])
     return entries
+
+
+def unrefitted(stage: Stage, name: str) -> dict:
+    """A stage's evaluations of `name` as run: a second stage's are stored with the held
+    cause re-fitted to first order (FirstOrderRefit), its shift at each taken off again."""
+    if stage.refit is None:
+        return stage.evaluations[name]
+    shifts = stage.fits[name].held_shift
+    return {u: np.asarray(f, dtype=float) - stage.refit.slope * shifts.get(u, 0.0)
+            for u, f in stage.evaluations[name].items()}
+
+
+def joint_correlation(tests, further: FurtherCauses, scale: float) -> dict:
+    """The correlation of the two causes' coordinates at the joint fit, and their
+    Gauss-Newton uncertainties (parameter units), from each cause's features' derivative in
+    its own coordinate at its fit (selection.feature_slope over its last fit's runs);
+    `scale` = max(1, chi^2 / dof) as for every uncertainty."""
+    measured = stack([t.values for t in tests])
+    sigma = stack([t.sigma for t in tests])
+    slopes, us = [], {}
+    for name in further.causes:
+        stage = further.last_fit(name)
+        runs = unrefitted(stage, name)
+        us[name] = stage.fits[name].u_fit
+        slopes.append(feature_slope(sorted(runs), [runs[u] for u in sorted(runs)], us[name]))
+    covariance = gauss_newton_covariance(slopes, measured, sigma, scale)
+    if covariance is None:
+        return {"rho": None, "widening": None, "sigma": None,
+                "why": "the two causes' derivatives are parallel or zero"}
+    rho = float(covariance[0, 1] / math.sqrt(covariance[0, 0] * covariance[1, 1]))
+    sigma_units = {}
+    for k, name in enumerate(further.causes):
+        candidate = CANDIDATES[name]
+        sigma_u = math.sqrt(covariance[k, k])
+        sigma_units[name] = candidate.to_value(us[name]) * sigma_u if candidate.log \
+            else sigma_u
+    return {"rho": rho, "widening": 1.0 / math.sqrt(max(1.0 - rho ** 2, 1e-12)),
+            "sigma": sigma_units, "why": ""}
 
 
 def build_report(tests, baseline, chi2_base, fits, evaluations, cause,

@@ -206,8 +206,11 @@ def second_cause_lines(result: dict) -> list:
     joint = result.get("joint")
     if joint:
         values = ", ".join(f"{n} = {parameter_text(e)}" for n, e in joint["parameters"].items())
+        rho = joint.get("correlation")
+        correlated = "" if rho is None else f"; correlation of the two {rho:+.2f}"
         lines += ["", f"Joint fit of {' and '.join(result['causes'])}: {values}; misfit "
-                      f"{joint['misfit']:.1f} ({joint['stopped']}; {joint['uncertainty_note']})."]
+                      f"{joint['misfit']:.1f}{correlated} ({joint['stopped']}; "
+                      f"{joint['uncertainty_note']})."]
     return lines + [""]
 
 

@@ -161,6 +161,40 @@ def best_coordinate(us: np.ndarray, total: np.ndarray) -> tuple[float, float | N
     return float(us[best]), None
 
 
+def feature_slope(us, features, u0: float) -> np.ndarray:
+    """The features' derivative in the coordinate at u0 [test, feature]: the least-squares
+    line through the three evaluations nearest u0 (`features` [evaluation, test, feature] at
+    `us`), per test and feature; 0 where one of them is not finite, or with fewer than two
+    distinct points."""
+    us = np.asarray(us, dtype=float)
+    feats = np.asarray(features, dtype=float)
+    nearest = np.argsort(np.abs(us - u0))[:3]
+    x = us[nearest] - u0
+    if len(nearest) < 2 or np.ptp(x) <= 0:
+        return np.zeros(feats.shape[1:])
+    y = feats[nearest]
+    good = np.all(np.isfinite(y), axis=0)
+    xm = x - x.mean()
+    slope = np.tensordot(xm, np.nan_to_num(y - y.mean(axis=0)), axes=1) / np.sum(xm ** 2)
+    return np.where(good, slope, 0.0)
+
+
+def gauss_newton_covariance(slopes: list, measured, sigma, scale: float = 1.0
+                            ) -> np.ndarray | None:
+    """Covariance of several coordinates fitted together by least squares, from the
+    features' derivatives in each (`slopes`, each [test, feature]):
+    scale * (J^T W J)^-1 with W = 1 / sigma^2 over the measured features. None when the
+    derivatives cannot tell the coordinates apart (a singular J^T W J)."""
+    measured, sigma = np.asarray(measured, dtype=float), np.asarray(sigma, dtype=float)
+    known = np.isfinite(measured) & np.isfinite(sigma) & (sigma > 0)
+    w = np.where(known, 1.0 / np.where(known, sigma, 1.0) ** 2, 0.0).ravel()
+    j = np.stack([np.where(known, s, 0.0).ravel() for s in slopes])   # [coordinate, feature]
+    fisher = (j * w) @ j.T
+    if not np.all(np.isfinite(fisher)) or np.linalg.cond(fisher) > 1e12:
+        return None
+    return scale * np.linalg.inv(fisher)
+
+
 class FirstOrderRefit:
     """A held cause re-fitted to first order while another effect is searched beside it.
     Its features' derivative in its coordinate comes from the evaluations it was fitted on
@@ -172,18 +206,8 @@ class FirstOrderRefit:
 
     def __init__(self, us, features, u_held: float, measured, sigma):
         us = np.asarray(us, dtype=float)
-        feats = np.asarray(features, dtype=float)          # [evaluation, test, feature]
-        nearest = np.argsort(np.abs(us - u_held))[:3]
-        x = us[nearest] - u_held
         self.span = (float(us.min() - u_held), float(us.max() - u_held))
-        if len(nearest) < 2 or np.ptp(x) <= 0:
-            self.slope = np.zeros(feats.shape[1:])
-        else:
-            y = feats[nearest]
-            good = np.all(np.isfinite(y), axis=0)
-            xm = x - x.mean()
-            slope = np.tensordot(xm, np.nan_to_num(y - y.mean(axis=0)), axes=1) / np.sum(xm ** 2)
-            self.slope = np.where(good, slope, 0.0)
+        self.slope = feature_slope(us, features, u_held)
         self.measured = np.asarray(measured, dtype=float)
         self.sigma = np.asarray(sigma, dtype=float)
 

@@ -108,6 +108,41 @@ def test_two_planted_effects_are_both_named_and_fitted_jointly(tmp_path, fake):
     assert "Second cause" in (tmp_path / "out" / "report.md").read_text()
 
 
+def test_the_joint_fit_quotes_the_correlation_of_its_two_causes(tmp_path, fake):
+    """The correlation of the two coordinates is the Gauss-Newton one of the fake's own
+    derivatives at the joint fit (a larger a and a stiffer disc both raise every peak: they
+    anti-correlate), and each quoted uncertainty is its held one widened by
+    1 / sqrt(1 - rho^2)."""
+    truth = {"rate_gc_linear": 30.0, "specimen_modulus": 350.0}
+    data = table(tmp_path, truth)
+    report = diagnose(data, tmp_path / "out", quiet=True, max_evaluations=8)
+    joint = report["joint"]
+    rho = joint["correlation"]
+    rows = np.loadtxt(data / "tests.csv", delimiter=",", skiprows=1)
+    measured = rows[:, 1]
+    noise = report["evidence"]["noise"]["summary"]["relative_noise_of_peaks"]
+    weights = 1.0 / ((noise * measured) ** 2 + (0.01 * measured) ** 2)
+    fitted = report["joint_parameters"]
+    slopes = []
+    for name in fitted:            # d peak / du by central differences of the fake
+        search = diagnose_module.CANDIDATES[name]
+        u = search.to_u(fitted[name])
+        h = 1e-4
+        up = {**fitted, name: search.to_value(u + h)}
+        down = {**fitted, name: search.to_value(u - h)}
+        slopes.append([(fake_peak(r, up) - fake_peak(r, down)) / (2 * h) for r in RATES])
+    j = np.array(slopes)
+    covariance = np.linalg.inv((j * weights) @ j.T)
+    expected = covariance[0, 1] / math.sqrt(covariance[0, 0] * covariance[1, 1])
+    assert expected < -0.3              # the two effects are far from independent here
+    assert rho == pytest.approx(expected, abs=0.05), joint
+    for entry in joint["parameters"].values():
+        assert entry["uncertainty"] == pytest.approx(
+            entry["uncertainty_held"] / math.sqrt(1 - rho ** 2))
+    assert set(joint["uncertainty_gauss_newton"]) == set(fitted)
+    assert f"correlation of the two {rho:+.2f}" in (tmp_path / "out" / "report.md").read_text()
+
+
 def test_one_planted_effect_gives_one_cause(tmp_path, fake):
     report = diagnose(table(tmp_path, {"rate_gc_linear": 30.0}), tmp_path / "out", quiet=True,
                       max_evaluations=8)
@@ -206,8 +241,8 @@ def test_a_joint_fit_that_stops_at_its_first_turn_keeps_the_second_cause_of_the_
                  {"specimen_modulus": 350.0})
     further = FurtherCauses("rate_gc_linear", second, "specimen_modulus", "significant",
                             turns=[turn], stopped="converged after 1 turn(s)")
-    tests = [SimpleNamespace(kind="summary", values=np.array([100.0])),
-             SimpleNamespace(kind="summary", values=np.array([200.0]))]
+    tests = [SimpleNamespace(kind="summary", values=np.array([100.0]), sigma=np.array([1.0])),
+             SimpleNamespace(kind="summary", values=np.array([200.0]), sigma=np.array([2.0]))]
     entries = causes_entries(tests, "rate_gc_linear",
                              {"rate_gc_linear": {"value": 29.0}}, further, 2)
     assert entries["causes"] == ["rate_gc_linear", "specimen_modulus"]
@@ -216,3 +251,9 @@ def test_a_joint_fit_that_stops_at_its_first_turn_keeps_the_second_cause_of_the_
     assert joint["rate_gc_linear"]["fitted_in"] == "joint fit, turn 1"
     assert entries["joint_parameters"]["specimen_modulus"] == pytest.approx(350.0, rel=1e-6)
     assert entries["joint_parameters"]["rate_gc_linear"] == pytest.approx(30.0, rel=1e-6)
+    # the features are flat in both coordinates at the fits: no correlation can be had, the
+    # report says so and quotes the turns' own uncertainties
+    assert entries["joint"]["correlation"] is None
+    assert "could not be estimated" in entries["joint"]["uncertainty_note"]
+    for entry in joint.values():
+        assert entry["uncertainty"] == entry["uncertainty_held"]

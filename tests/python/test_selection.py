@@ -205,3 +205,22 @@ def test_a_held_cause_refitted_to_first_order_recovers_the_shift_of_a_linear_mod
     # a held cause the features do not move cannot shift
     flat = FirstOrderRefit(us, [a for _ in us], 0.0, measured, sigma)
     assert flat.shift(a) == 0.0
+
+
+def test_feature_slopes_and_the_gauss_newton_covariance_of_a_linear_model():
+    from peri_shpb.selection import feature_slope, gauss_newton_covariance
+    rng = np.random.default_rng(7)
+    jacobian = rng.normal(size=(2, 3, 4))          # [coordinate, test, feature]
+    us = np.array([-0.3, 0.1, 0.2, 0.9])
+    for k in range(2):
+        feats = [5.0 + u * jacobian[k] for u in us]
+        assert np.allclose(feature_slope(us, feats, 0.15), jacobian[k])
+    measured = np.ones((3, 4))
+    sigma = rng.uniform(0.5, 2.0, size=(3, 4))
+    sigma[1, 2] = np.nan                            # an unmeasured feature weighs nothing
+    w = np.where(np.isfinite(sigma), 1 / np.nan_to_num(sigma, nan=1.0) ** 2, 0.0).ravel()
+    j = jacobian.reshape(2, -1)
+    expected = 2.5 * np.linalg.inv((j * w) @ j.T)
+    assert np.allclose(gauss_newton_covariance(list(jacobian), measured, sigma, 2.5), expected)
+    # two coordinates with parallel derivatives cannot be told apart
+    assert gauss_newton_covariance([jacobian[0], 2 * jacobian[0]], measured, sigma) is None
