@@ -62,13 +62,15 @@ def cases(count: int, nulls: int, seed: int, names: list) -> list:
 
 
 def diagnose_case(where: Path, name, value, seed: int, noise: float,
-                  max_evaluations: int, candidates: list | None) -> dict:
-    """The case's report.json, made or reused."""
+                  max_evaluations: int, candidates: list | None,
+                  amplitudes: tuple = AMPLITUDES) -> dict:
+    """The case's report.json, made or reused: `name` = `value` planted (None: nothing) in
+    one test per pulse amplitude, diagnosed blind, first cause only."""
     report = where / "diagnosis" / "report.json"
     if report.exists():
         return json.loads(report.read_text())
     rng = np.random.default_rng(seed)
-    for k, amplitude in enumerate(AMPLITUDES):
+    for k, amplitude in enumerate(amplitudes):
         test = where / "lab" / f"test{k + 1}"
         if not (test / "gauges.csv").exists():
             effect = [] if name is None else ["--effect", f"{name}={value:.6g}"]
