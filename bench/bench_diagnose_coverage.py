@@ -17,6 +17,7 @@ DIR/case-<k>/ and reused when the bench is run again with the same --out.
 
 Usage: bench/bench_diagnose_coverage.py --out DIR [--cases 12] [--nulls 10] [--seed 0]
        [--effects LIST] [--candidates LIST] [--max-evaluations N] [--noise F]
+       [--resolution R]
 """
 
 from __future__ import annotations
@@ -63,9 +64,11 @@ def cases(count: int, nulls: int, seed: int, names: list) -> list:
 
 def diagnose_case(where: Path, name, value, seed: int, noise: float,
                   max_evaluations: int, candidates: list | None,
-                  amplitudes: tuple = AMPLITUDES) -> dict:
+                  amplitudes: tuple = AMPLITUDES, resolution: str = "quick") -> dict:
     """The case's report.json, made or reused: `name` = `value` planted (None: nothing) in
-    one test per pulse amplitude, diagnosed blind, first cause only."""
+    one test per pulse amplitude, diagnosed blind, first cause only, both at `resolution`
+    (a coarser one than quick only for a quick form: it checks the path, not the
+    numbers)."""
     report = where / "diagnosis" / "report.json"
     if report.exists():
         return json.loads(report.read_text())
@@ -75,9 +78,11 @@ def diagnose_case(where: Path, name, value, seed: int, noise: float,
         if not (test / "gauges.csv").exists():
             effect = [] if name is None else ["--effect", f"{name}={value:.6g}"]
             run("plant", "--rate", 30, "--amplitude", amplitude, "--noise", noise,
-                "--seed", int(rng.integers(1 << 30)), "--out", test, *effect)
+                "--seed", int(rng.integers(1 << 30)), "--out", test,
+                "--resolution", resolution, *effect)
     tried = ["--effects", ",".join(candidates)] if candidates else []
     run("diagnose", where / "lab", "--out", where / "diagnosis", "--max-causes", 1,
+        "--resolution", resolution,
         "--max-evaluations", max_evaluations, *tried)
     return json.loads(report.read_text())
 
@@ -136,6 +141,9 @@ def main() -> int:
                         "a subset for a quick form)")
     parser.add_argument("--max-evaluations", type=int, default=5)
     parser.add_argument("--noise", type=float, default=0.01)
+    parser.add_argument("--resolution", default="quick",
+                        help="of the planted tests and the diagnosis (default quick; a "
+                             "coarser spacing only for a quick form of the bench)")
     args = parser.parse_args()
     unknown = [n for n in args.effects + (args.candidates or []) if n not in EFFECTS]
     if unknown:
@@ -145,12 +153,13 @@ def main() -> int:
     rows, nulls = [], []
     start = time.time()
     print(f"{args.cases} planted cases and {args.nulls} null sets, 2 tests each, "
-          f"{100 * args.noise:g}% gauge noise, quick resolution", flush=True)
+          f"{100 * args.noise:g}% gauge noise, resolution {args.resolution}", flush=True)
     made = 0              # cases diagnosed in this call: the pace leaves out reused ones
     for k, (label, name, value, seed) in enumerate(todo):
         reused = (args.out / label / "diagnosis" / "report.json").exists()
         report = diagnose_case(args.out / label, name, value, seed, args.noise,
-                               args.max_evaluations, args.candidates)
+                               args.max_evaluations, args.candidates,
+                               resolution=args.resolution)
         if name is None:
             nulls.append({"case": label, "cause": report["cause"],
                           "largest_scaled_drop": largest_scaled_drop(report)})

@@ -14,6 +14,7 @@ again with the same --out.
 
 Usage: bench/bench_diagnose_power.py --out DIR --effect NAME --strengths LIST
        [--noise 0.01,0.02] [--tests 3] [--seed 0] [--candidates LIST] [--max-evaluations N]
+       [--resolution R]
 """
 
 from __future__ import annotations
@@ -79,6 +80,9 @@ def main() -> int:
                         metavar="LIST", help="the extensions diagnose tries (default: all; "
                         "a subset for a quick form)")
     parser.add_argument("--max-evaluations", type=int, default=5)
+    parser.add_argument("--resolution", default="quick",
+                        help="of the planted tests and the diagnosis (default quick; a "
+                             "coarser spacing only for a quick form of the bench)")
     args = parser.parse_args()
     unknown = [n for n in args.candidates or [] if n not in EFFECTS]
     if unknown:
@@ -91,7 +95,7 @@ def main() -> int:
     unit = EFFECTS[args.effect].unit
     todo = [(s, n) for n in args.noise for s in args.strengths]
     print(f"{args.effect} at {len(args.strengths)} strengths x {len(args.noise)} noise levels, "
-          f"{args.tests} tests each, quick resolution", flush=True)
+          f"{args.tests} tests each, resolution {args.resolution}", flush=True)
     rows, start, made = [], time.time(), 0
     for k, (strength, noise) in enumerate(todo):
         where = args.out / f"{args.effect}-{strength:g}-noise{noise:g}"
@@ -99,7 +103,7 @@ def main() -> int:
         seed = int(np.random.default_rng([args.seed, k]).integers(1 << 30))
         report = diagnose_case(where, args.effect, strength, seed, noise,
                                args.max_evaluations, args.candidates,
-                               amplitudes(args.tests))
+                               amplitudes(args.tests), args.resolution)
         rows.append(row_of(args.effect, strength, noise, report))
         r = rows[-1]
         made += not reused

@@ -145,12 +145,19 @@ def test_diagnose_cost_quick_form():
         assert abs(difference) <= 10.0, out
 
 
+# the diagnosis benchmarks' quick forms run on a 0.8 mm grid (about a fifth of the quick
+# resolution's cost per run): they check the path, not the numbers, which the benchmarks
+# give at the quick resolution (doc/peri_shpb_diagnose.rst)
+QUICK_FORM_GRID = "0.8e-3"
+
+
 def test_diagnose_coverage_quick_form(tmp_path):
     # one planted case and one null set, one extension tried, 3 evaluations: the bench's
     # whole path (planting, diagnosis, pulls, the nulls' drops, coverage.json)
     out = bench("bench_diagnose_coverage.py", "--out", str(tmp_path), "--cases", "1",
                 "--nulls", "1", "--effects", "specimen_modulus", "--candidates",
-                "specimen_modulus", "--max-evaluations", "3", timeout=1500)
+                "specimen_modulus", "--max-evaluations", "3", "--resolution",
+                QUICK_FORM_GRID, timeout=1500)
     assert re.search(r"case-1: specimen_modulus planted [0-9.]+, fitted [0-9.]+", out), out
     assert re.search(r"null-1: cause \S+, largest scaled drop -?[0-9.]+", out), out
     assert "truths inside 1 sigma:" in out and "false positives at the threshold 10.83" in out
@@ -162,3 +169,21 @@ def test_diagnose_coverage_quick_form(tmp_path):
     if row["pull"] is not None:      # the pull is the fit's distance in its own sigma
         sigma_u = row["uncertainty"] / fitted
         assert row["pull"] == pytest.approx((math.log(fitted) - math.log(planted)) / sigma_u)
+
+
+def test_diagnose_power_quick_form(tmp_path):
+    # one strength, two tests, one extension tried, 3 evaluations: planting, the blind
+    # diagnosis, the row and power.json
+    out = bench("bench_diagnose_power.py", "--out", str(tmp_path), "--effect",
+                "specimen_modulus", "--strengths", "700", "--noise", "0.01", "--tests", "2",
+                "--candidates", "specimen_modulus", "--max-evaluations", "3", "--resolution",
+                QUICK_FORM_GRID, timeout=1500)
+    assert re.search(r"specimen_modulus = 700 GPa, noise 1%: cause \S+, fitted [-0-9.+ e]+,"
+                     r" scaled drop -?[0-9.]+ \(threshold 10.83\)", out), out
+    report = json.loads((tmp_path / "power.json").read_text())
+    row, = report["rows"]
+    assert row["strength"] == 700.0 and row["noise"] == 0.01
+    # the weakest found is this strength exactly when it was named
+    assert report["weakest_found"]["0.01"] == (700.0 if row["named"] else None)
+    runs = tmp_path / "specimen_modulus-700-noise0.01"
+    assert sorted(p.name for p in (runs / "lab").iterdir()) == ["test1", "test2"]
