@@ -131,6 +131,8 @@ class MeasuredTest:
     gauge_noise: dict | None = None
     incident_peak: float | None = None
     noise_bias: np.ndarray | None = None   # taken off values: what the noise added to them
+    # the features of the noisy copies [copy, feature], from which the noise is estimated
+    noise_samples: np.ndarray | None = None
 
 
 def gauge_noise(test, quiet_until_s: float) -> dict:
@@ -170,8 +172,8 @@ def same_features(a: np.ndarray, b: np.ndarray) -> bool:
                 np.allclose(a[~np.isnan(a)], b[~np.isnan(b)], rtol=1e-9, atol=0.0))
 
 
-def measure_waveform_test(test, seed: int, say=None) -> MeasuredTest:
-    """Features of a test and their noise: BOOTSTRAP copies with noise of each gauge's own
+def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP) -> MeasuredTest:
+    """Features of a test and their noise: `copies` copies with noise of each gauge's own
     level added, reduced again. The copies are reduced over the part of the record the
     reduction reads (read_window_end; checked to give the same features), so that a long
     record costs the time and memory of its first passage; `say` gets progress lines."""
@@ -186,11 +188,11 @@ def measure_waveform_test(test, seed: int, say=None) -> MeasuredTest:
             feature_vector(reduce_smoothed(window), span), values):
         window = test                 # the cut would change the features: use it all
     size = test.time_s.size
-    say(f"  {test.name}: {size} samples; noise from {BOOTSTRAP} noisy copies of the "
+    say(f"  {test.name}: {size} samples; noise from {copies} noisy copies of the "
         f"{window.time_s.size} the reduction reads")
     rng = np.random.default_rng(seed)
     samples = []
-    for k in range(BOOTSTRAP):
+    for k in range(copies):
         # the noise is drawn for the whole record, as always, and cut with it
         copy = dataclasses.replace(window, **{
             name: getattr(window, name) + rng.normal(0.0, level, size)[:window.time_s.size]
@@ -199,9 +201,9 @@ def measure_waveform_test(test, seed: int, say=None) -> MeasuredTest:
             samples.append(feature_vector(reduce_smoothed(copy), span))
         except ReductionError:
             pass
-        if (k + 1) % 8 == 0 and k + 1 < BOOTSTRAP:
-            say(f"  {test.name}: noisy copy {k + 1}/{BOOTSTRAP}")
-    if len(samples) < BOOTSTRAP // 2:
+        if (k + 1) % 8 == 0 and k + 1 < copies:
+            say(f"  {test.name}: noisy copy {k + 1}/{copies}")
+    if len(samples) < copies // 2:
         raise PeriShpbError(f"{test.path}: the reduction fails on most noisy copies of the "
                             "test; its noise is too large to diagnose")
     samples = np.array(samples)
@@ -221,7 +223,7 @@ def measure_waveform_test(test, seed: int, say=None) -> MeasuredTest:
     # the strain rate the G_c laws are evaluated at: the lab's, else the reduced one
     rate = test.setup.strain_rate_per_s or reduction.strain_rate_per_s
     return MeasuredTest(test.name, "waveforms", float(rate), values, spread, sigma, span,
-                        test.path, noise, incident_peak, bias)
+                        test.path, noise, incident_peak, bias, samples)
 
 
 def measure_summary(summary, estimator: str = "line") -> tuple[list, float, str, dict]:

@@ -397,3 +397,11 @@ SUMMARY_NOISE_HOW = {
     "line": "scatter of the {n} peaks about a straight line in the strain rate",
     "local": "scatter of the {n} peaks about the line through each one's neighbours in the "
              "strain rate (no rate law assumed)"}
+
+
+def effective_number(correlation) -> float:
+    """How many independent features a set of correlated ones is worth: the participation
+    ratio (tr C)^2 / tr(C^2) of their correlation matrix C; n for independent features, 1
+    for features that all move together."""
+    c = np.asarray(correlation, dtype=float)
+    return float(np.trace(c) ** 2 / np.sum(c * c))

@@ -187,3 +187,20 @@ def test_diagnose_power_quick_form(tmp_path):
     assert report["weakest_found"]["0.01"] == (700.0 if row["named"] else None)
     runs = tmp_path / "specimen_modulus-700-noise0.01"
     assert sorted(p.name for p in (runs / "lab").iterdir()) == ["test1", "test2"]
+
+
+def test_feature_covariance_quick_form(tmp_path):
+    # one planted test on the quick forms' grid, 8 noisy copies: the noise's correlation and
+    # the effective numbers of independent features, within their bounds
+    proc = subprocess.run([str(ROOT / "bin" / "peri-shpb"), "plant", "--rate", "30",
+                           "--amplitude", "300e6", "--noise", "0.01", "--seed", "4", "--out",
+                           str(tmp_path / "test1"), "--resolution", QUICK_FORM_GRID],
+                          env=ENV, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    out = bench("bench_feature_covariance.py", str(tmp_path / "test1"), "--copies", "8",
+                "--json", str(tmp_path / "c.json"))
+    assert re.search(r"test1: \d+ features worth [0-9.]+ independent ones in the noise", out)
+    c, = json.loads((tmp_path / "c.json").read_text()).values()
+    for key in ("effective_noise_raw", "effective_noise_shrunk", "effective_sigma"):
+        assert 1.0 <= c[key] <= c["features"] + 1e-9, c
+    assert len(c["most_correlated"]) == 5

@@ -224,3 +224,12 @@ def test_feature_slopes_and_the_gauss_newton_covariance_of_a_linear_model():
     assert np.allclose(gauss_newton_covariance(list(jacobian), measured, sigma, 2.5), expected)
     # two coordinates with parallel derivatives cannot be told apart
     assert gauss_newton_covariance([jacobian[0], 2 * jacobian[0]], measured, sigma) is None
+
+
+def test_the_effective_number_of_features():
+    from peri_shpb.selection import effective_number
+    assert effective_number(np.eye(7)) == pytest.approx(7.0)
+    assert effective_number(np.ones((7, 7))) == pytest.approx(1.0)
+    # two blocks of perfectly correlated features are worth two
+    block = np.kron(np.eye(2), np.ones((3, 3)))
+    assert effective_number(block) == pytest.approx(2.0)
