@@ -341,6 +341,8 @@ def _rate_list(text: str) -> list:
 
 
 def add_study_command(subparsers):
+    from .selection import SUMMARY_NOISE
+
     parser = subparsers.add_parser(
         "study", help="the ZrB2-SiC study: baseline, G_c inversion, fit, figures, report",
         description="Run the paper's study on a tests.csv (strain rate, measured peak): the "
@@ -369,6 +371,9 @@ def add_study_command(subparsers):
     parser.add_argument("--max-causes", type=int, default=2, choices=(1, 2), metavar="N",
                         help="with --diagnose: 1 stops the diagnosis at the first cause "
                              "(diagnose --max-causes; default 2)")
+    parser.add_argument("--summary-noise", choices=list(SUMMARY_NOISE), default="line",
+                        help="with --diagnose: how the diagnosis estimates the noise of the "
+                             "peaks (diagnose --summary-noise; default line)")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.set_defaults(handler=run_study_command)
 
@@ -386,6 +391,7 @@ def run_study_command(args) -> int:
                                    quiet=args.quiet, figures=not args.no_figures,
                                    diagnose=args.diagnose, surrogate=args.surrogate,
                                    max_causes=args.max_causes,
+                                   summary_noise=args.summary_noise,
                                    **discretisation_arguments(args)))
     fit = study["fit"]
     print(f"G_dc = ({fit['a_J_m2_s']:.2f} +- {fit['sigma_a']:.2f}) rate + "

@@ -500,6 +500,7 @@ class StudyOptions:
     diagnose: str | None = None      # resolution of a diagnosis of the data (None: none)
     surrogate: bool = False          # the diagnosis reads its rows off the surrogate
     max_causes: int = 2              # the diagnosis's (diagnose --max-causes)
+    summary_noise: str = "line"      # the diagnosis's (diagnose --summary-noise)
     horizon: float | None | str = RESOLUTION_HORIZON   # m; None: 3 spacings
     contact: str = DEFAULT_CONTACT              # bar-specimen contact (simulate.CONTACTS)
 
@@ -533,7 +534,7 @@ def diagnose_data(out: Path, tests: list, options: StudyOptions, jobs: int) -> d
     result = diagnose(data, out / "diagnosis", resolution=options.diagnose, nranks=options.ranks,
                       jobs=jobs, quiet=options.quiet, horizon=options.horizon,
                       contact=options.contact, surrogate=options.surrogate,
-                      max_causes=options.max_causes)
+                      max_causes=options.max_causes, summary_noise=options.summary_noise)
     return {key: result[key] for key in ("cause", "causes", "joint_parameters",
                                          "second_cause", "parameters", "error_before",
                                          "error_after", "gain",

@@ -117,3 +117,22 @@ def test_an_unknown_estimator_is_refused_before_anything_is_written(tmp_path):
     with pytest.raises(PeriShpbError, match="--summary-noise must be one of line, local"):
         diagnose_module.diagnose(tmp_path, tmp_path / "out", summary_noise="median")
     assert not (tmp_path / "out").exists()
+
+
+def test_the_study_passes_its_choice_to_its_diagnosis(tmp_path, monkeypatch):
+    from types import SimpleNamespace
+
+    import peri_shpb.study as study
+
+    seen = {}
+
+    def fake_diagnose(data, out, **kwargs):
+        seen.update(kwargs)
+        raise RuntimeError("stop here")
+
+    monkeypatch.setattr(diagnose_module, "diagnose", fake_diagnose)
+    tests = [SimpleNamespace(rate=r, peak_MPa=300.0) for r in TABLE2_RATES]
+    options = study.StudyOptions(out=tmp_path, diagnose="quick", summary_noise="local")
+    with pytest.raises(RuntimeError, match="stop here"):
+        study.diagnose_data(tmp_path, tests, options, jobs=1)
+    assert seen["summary_noise"] == "local"
