@@ -58,7 +58,8 @@ foreach(test_file ${DECK_TESTS})
   add_test(NAME deck.${test_name}
     COMMAND ${PYTHON_EXE} -m pytest -q -p no:cacheprovider ${test_file}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks)
-  # the quick forms of the benchmarks take about 640 s together
+  # the quick forms of the benchmarks: 636 s in CI before two diagnosis benches moved to a
+  # coarser grid, still the longest entry after the blind cases
   if(test_name STREQUAL "test_perf_benches")
     set_tests_properties(deck.${test_name} PROPERTIES COST 640)
   endif()
