@@ -204,3 +204,25 @@ def test_feature_covariance_quick_form(tmp_path):
     for key in ("effective_noise_raw", "effective_noise_shrunk", "effective_sigma"):
         assert 1.0 <= c[key] <= c["features"] + 1e-9, c
     assert len(c["most_correlated"]) == 5
+
+
+def test_noise_bias_quick_form(tmp_path):
+    # a clean and a noisy test of one simulation on the quick forms' grid, 8 copies at two
+    # multiples of the noise: the shifts, their errors and the bootstrap's estimate
+    for name, noise in (("clean", "0"), ("noisy", "0.01")):
+        proc = subprocess.run([str(ROOT / "bin" / "peri-shpb"), "plant", "--rate", "30",
+                               "--amplitude", "300e6", "--noise", noise, "--seed", "4",
+                               "--out", str(tmp_path / name), "--resolution",
+                               QUICK_FORM_GRID], env=ENV, capture_output=True, text=True,
+                              timeout=600)
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    out = bench("bench_noise_bias.py", str(tmp_path / "clean"), str(tmp_path / "noisy"),
+                "--copies", "8", "--multiples", "1,2", "--json", str(tmp_path / "b.json"))
+    assert re.search(r"k = 1: peak_stress_MPa [-+][0-9.e+-]+ \+- [0-9.e+-]+ \[", out), out
+    assert "diagnose's bootstrap estimate on the noisy record" in out
+    result = json.loads((tmp_path / "b.json").read_text())
+    assert set(result["shifts"]) == {"1", "2"} and len(result["bootstrap"]) == 5
+    # the clean record's noise is the planted one: its copies' peak reads high, more so at
+    # twice the noise (a noisy maximum)
+    peak = [result["shifts"][k]["mean"][0] for k in ("1", "2")]
+    assert 0 < peak[0] < peak[1], result
