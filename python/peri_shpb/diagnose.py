@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from scipy.stats import trim_mean
 
 from . import jsonio, rate_match
 from .compare import max_rms_percent
@@ -64,6 +65,12 @@ MODEL_FLOOR = {"peak_stress_MPa": 0.01, "time_to_peak_s": 0.02, "strain_rate_per
                "equilibrium_ratio_at_peak": 0.02}
 WAVE_FLOOR = 0.01
 BOOTSTRAP = 24
+# how the gauge noise's bias of the measured features is dealt with (diagnose --noise-bias)
+NOISE_BIAS = {
+    "bootstrap": "the noisy copies' mean shift from the record taken off the measured features",
+    "simulated": "each test's gauge noise added to every simulated record of it (the same "
+                 f"draws for every run), the trimmed mean of {BOOTSTRAP} such copies' features "
+                 "compared with the measured features as recorded"}
 # a sensitivity of the peak to the rate measured at one value of an effect stands for values
 # up to this factor away (diagnose.Simulator.known_sensitivity)
 NEAR_SENSITIVITY = 1.5
@@ -133,6 +140,8 @@ class MeasuredTest:
     noise_bias: np.ndarray | None = None   # taken off values: what the noise added to them
     # the features of the noisy copies [copy, feature], from which the noise is estimated
     noise_samples: np.ndarray | None = None
+    sample_interval_s: float | None = None     # of the record: the gauge noise is per sample
+    noise_seed: int = 0        # of the noise added to its simulated records ("simulated")
 
 
 def gauge_noise(test, quiet_until_s: float) -> dict:
@@ -172,9 +181,12 @@ def same_features(a: np.ndarray, b: np.ndarray) -> bool:
                 np.allclose(a[~np.isnan(a)], b[~np.isnan(b)], rtol=1e-9, atol=0.0))
 
 
-def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP) -> MeasuredTest:
+def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP,
+                          noise_bias: str = "bootstrap") -> MeasuredTest:
     """Features of a test and their noise: `copies` copies with noise of each gauge's own
-    level added, reduced again. The copies are reduced over the part of the record the
+    level added, reduced again. `noise_bias` (NOISE_BIAS): "bootstrap" takes the copies'
+    mean shift off the features; "simulated" leaves them as recorded, for the simulated
+    records get the same noise (simulated_features). The copies are reduced over the part of the record the
     reduction reads (read_window_end; checked to give the same features), so that a long
     record costs the time and memory of its first passage; `say` gets progress lines."""
     say = say or (lambda text: None)
@@ -214,8 +226,12 @@ def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP) ->
     # 0.8 sigma (P1/P2 and the strain rate of a weak disc; 0.3 sigma for the peak)
     spread = np.nanstd(samples, axis=0)
     bias = np.nan_to_num(np.nanmean(samples, axis=0) - values)
-    values = values - bias
-    spread = spread * math.sqrt(1.0 + 1.0 / len(samples))
+    if noise_bias == "bootstrap":
+        values = values - bias
+        spread = spread * math.sqrt(1.0 + 1.0 / len(samples))
+    else:
+        # the simulated side is a (trimmed) mean of `copies` noisy copies: its own scatter
+        spread = spread * math.sqrt(1.0 + 1.0 / copies)
     incident_peak = float(np.max(np.abs(reduction.incident_strain)))
     floor = np.array([MODEL_FLOOR[k] * abs(v) for k, v in zip(FEATURES, values)]
                      + [WAVE_FLOOR * incident_peak] * len(WAVE_KEYS))
@@ -223,7 +239,43 @@ def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP) ->
     # the strain rate the G_c laws are evaluated at: the lab's, else the reduced one
     rate = test.setup.strain_rate_per_s or reduction.strain_rate_per_s
     return MeasuredTest(test.name, "waveforms", float(rate), values, spread, sigma, span,
-                        test.path, noise, incident_peak, bias, samples)
+                        test.path, noise, incident_peak, bias, samples,
+                        float(np.median(np.diff(test.time_s))), seed)
+
+
+# the copies' mean with this fraction cut off each end: a measured feature is one draw, whose
+# expectation is the mean (a noisy peak's is above its median), but the apparent modulus,
+# the inverse of a slope, has tails that would rule a plain mean
+SIMULATED_TRIM = 0.1
+
+
+def simulated_features(record, test: MeasuredTest, copies: int = BOOTSTRAP) -> np.ndarray:
+    """The features of a simulated record as a noisy measurement of it would read them:
+    the median over `copies` copies with the test's gauge noise added (per sample, scaled
+    to the record's sampling), each copy's draws fixed by the test's seed and the copy's
+    index, so that every run of the test gets the same noise and the misfit profile stays
+    smooth; their trimmed mean (SIMULATED_TRIM)."""
+    dt = float(np.median(np.diff(record.time_s)))
+    scale = math.sqrt(test.sample_interval_s / dt) if test.sample_interval_s else 1.0
+    rows = []
+    for k in range(copies):
+        copy = dataclasses.replace(record, **{
+            name: getattr(record, name) + np.random.default_rng(
+                [test.noise_seed, k, g]).normal(0.0, level * scale, record.time_s.size)
+            for g, (name, level) in enumerate(sorted(test.gauge_noise.items()))})
+        try:
+            rows.append(feature_vector(reduce_smoothed(copy), test.span_s))
+        except ReductionError:
+            pass
+    if len(rows) < copies // 2:
+        return np.full(len(FEATURES) + len(WAVE_KEYS), math.nan)
+    rows = np.array(rows)
+    out = np.full(rows.shape[1], math.nan)
+    for j in range(rows.shape[1]):        # a feature no copy has stays NaN
+        finite = rows[np.isfinite(rows[:, j]), j]
+        if finite.size:
+            out[j] = trim_mean(finite, SIMULATED_TRIM)
+    return out
 
 
 def measure_summary(summary, estimator: str = "line") -> tuple[list, float, str, dict]:
@@ -284,12 +336,13 @@ class Simulator:
     def __init__(self, out: Path, resolution: str, nranks: int, jobs: int, quiet: bool,
                  horizon: float | None | str = RESOLUTION_HORIZON,
                  contact: str = DEFAULT_CONTACT, thorough: bool = False,
-                 surrogate: bool = False):
+                 surrogate: bool = False, noise_bias: str = "bootstrap"):
         # thorough: a summary row's run is tuned to RATE_TOLERANCE and its peak taken as it
         # is (the long search); its runs live apart, since their features differ.
         # surrogate: summary rows are read off a Gaussian process of the runs (surrogate.py)
         check_search(thorough, surrogate)
         self.thorough = thorough
+        self.noise_bias = noise_bias
         horizon = resolve_horizon(resolution, horizon)
         self.root = out / "runs" / (discretisation_tag(resolution, horizon, contact)
                                     + ("-thorough" if thorough else ""))
@@ -316,6 +369,14 @@ class Simulator:
             # simulate()'s first guess: about 5 MPa of pulse per 1/s of strain rate
             self.surfaces = FamilySurfaces(lambda rate: 5e6 * rate)
             self.load_surrogate_runs()
+
+    def waveform_features(self, test: MeasuredTest, where: Path) -> np.ndarray:
+        """The features of a waveform test's run in `where`, as the noise-bias mode reads
+        them (NOISE_BIAS)."""
+        record = load_test(where)
+        if self.noise_bias == "simulated":
+            return simulated_features(record, test)
+        return feature_vector(reduce_smoothed(record), test.span_s)
 
     def directory(self, test: MeasuredTest, effects: dict) -> Path:
         tag = "baseline" if not effects else "_".join(f"{n}-{v:.6g}"
@@ -433,7 +494,7 @@ class Simulator:
             with self.lock:
                 self.reused += 1
             if test.kind == "waveforms":   # features from the run itself, as defined now
-                return feature_vector(reduce_smoothed(load_test(where)), test.span_s)
+                return self.waveform_features(test, where)
             self.remember_pulse(test, effects, where)
             return np.array(json.loads(done.read_text())["features"], dtype=float)
         if where.exists():
@@ -443,7 +504,7 @@ class Simulator:
                               material=BASELINE_MATERIAL, rate=test.rate, effects=effects,
                               quiet=True, **run_window(test.span_s, effects),
                               **self.discretisation)
-            values = feature_vector(reduce_smoothed(load_test(where)), test.span_s)
+            values = self.waveform_features(test, where)
             done.write_text(jsonio.dumps({"effects": effects, "features": [
                 None if not math.isfinite(v) else v for v in values]}) + "\n")
         else:
@@ -1003,12 +1064,17 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              horizon: float | None | str = RESOLUTION_HORIZON,
              contact: str = DEFAULT_CONTACT, thorough: bool = False,
              surrogate: bool = False, max_causes: int = 2,
-             baseline_effects: dict | None = None, summary_noise: str = "line") -> dict:
+             baseline_effects: dict | None = None, summary_noise: str = "line",
+             noise_bias: str = "bootstrap") -> dict:
     """`baseline_effects`: effects that are part of the baseline model, known properties of
     the set-up (the bars' dispersion for their diameter, say): in every run, and not among
     the candidates. `summary_noise`: how a summary table's noise is estimated
-    (selection.SUMMARY_NOISE)."""
+    (selection.SUMMARY_NOISE). `noise_bias`: how the gauge noise's bias of a waveform test's
+    features is dealt with (NOISE_BIAS)."""
     check_search(thorough, surrogate)
+    if noise_bias not in NOISE_BIAS:
+        raise PeriShpbError(f"--noise-bias must be one of {', '.join(NOISE_BIAS)}, not "
+                            f"{noise_bias}")
     if summary_noise not in SUMMARY_NOISE:
         raise PeriShpbError(f"--summary-noise must be one of {', '.join(SUMMARY_NOISE)}, not "
                             f"{summary_noise}")
@@ -1056,9 +1122,11 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     for k, directory in enumerate(directories):
         megabytes = sum(f.stat().st_size for f in directory.iterdir() if f.is_file()) / 1e6
         say(f"reading test {k + 1}/{len(directories)}, {directory.name} ({megabytes:.0f} MB)")
-        tests.append(measure_waveform_test(load_test(directory), seed + k, say))
+        tests.append(measure_waveform_test(load_test(directory), seed + k, say,
+                                           noise_bias=noise_bias))
     noise_note = {"waveforms": "standard deviation of each gauge before the incident pulse, "
-                               f"propagated through the reduction by {BOOTSTRAP} noisy copies"}
+                               f"propagated through the reduction by {BOOTSTRAP} noisy copies",
+                  "waveform_bias": {"mode": noise_bias, "how": NOISE_BIAS[noise_bias]}}
     if summary is not None:
         rows, scatter, how, estimates = measure_summary(summary, summary_noise)
         tests += rows
@@ -1068,7 +1136,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     (out / "figures").mkdir(parents=True, exist_ok=True)
     jobs = jobs or max(1, (os.cpu_count() or 1) // nranks)
     simulator = Simulator(out, resolution, nranks, jobs, quiet, horizon, contact, thorough,
-                          surrogate)
+                          surrogate, noise_bias)
 
     say(f"diagnose: {len(tests)} tests ({sum(t.kind == 'waveforms' for t in tests)} with "
         f"waveforms) at resolution {resolution}; {len(names)} extensions; output in {out}")

@@ -252,6 +252,9 @@ def markdown(result: dict, wave_figures=()) -> str:
     lines += ["## Noise", ""]
     noise = ev["noise"]
     lines.append(f"- waveform tests: {noise['waveforms']}.")
+    if "waveform_bias" in noise:
+        bias = noise["waveform_bias"]
+        lines.append(f"- the noise's bias (`--noise-bias {bias['mode']}`): {bias['how']}.")
     if "summary" in noise:
         summary = noise["summary"]
         lines.append(f"- summary rows: {100 * summary['relative_noise_of_peaks']:.1f}% "

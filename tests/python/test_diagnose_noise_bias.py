@@ -64,3 +64,44 @@ def test_the_noise_carries_the_bias_estimates_own_scatter(monkeypatch):
     measured = D.measure_waveform_test(test, seed=2)
     assert measured.noise == pytest.approx(spreads[-1] * math.sqrt(1 + 1 / D.BOOTSTRAP),
                                            nan_ok=True)
+
+
+# --noise-bias simulated: the measured features stay as recorded and every simulated record
+# gets the test's noise instead (diagnose.simulated_features)
+
+def test_simulated_mode_leaves_the_measured_features_as_recorded():
+    test, _ = make_synthetic_test(SyntheticSpec(noise_std=NOISE, seed=1))
+    measured = D.measure_waveform_test(test, seed=1, noise_bias="simulated")
+    raw = features_of(test)
+    finite = np.isfinite(raw)
+    assert np.allclose(measured.values[finite], raw[finite])
+    assert measured.noise_bias[PEAK] > 0          # still estimated, for the report
+    assert measured.sample_interval_s == pytest.approx(np.median(np.diff(test.time_s)))
+
+
+def test_a_clean_record_with_the_tests_noise_reads_as_the_noisy_records_do():
+    clean, _ = make_synthetic_test(SyntheticSpec(noise_std=0.0, seed=0))
+    truth = features_of(clean)[PEAK]
+    against_clean, against_simulated = [], []
+    for seed in range(1, 17):
+        test, _ = make_synthetic_test(SyntheticSpec(noise_std=NOISE, seed=seed))
+        measured = D.measure_waveform_test(test, seed=seed, noise_bias="simulated")
+        simulated = D.simulated_features(clean, measured)
+        # the same draws for every run of the test: a second read is identical
+        assert np.array_equal(simulated, D.simulated_features(clean, measured),
+                              equal_nan=True)
+        against_clean.append(measured.values[PEAK] - truth)
+        against_simulated.append(measured.values[PEAK] - simulated[PEAK])
+    # the noisy peaks read about 6 MPa above the clean record's (over 40 seeds +5.86 +-
+    # 0.36); against the clean record with the same noise added, +0.59 +- 0.35: within
+    # its scatter of zero, where the bootstrap left +3.68 of +6.55 (above)
+    assert np.mean(against_clean) > 4.0
+    spread = np.std(against_simulated) / math.sqrt(len(against_simulated))
+    assert abs(np.mean(against_simulated)) < 3 * spread
+    assert abs(np.mean(against_simulated)) < 0.3 * np.mean(against_clean)
+
+
+def test_an_unknown_noise_bias_mode_is_refused(tmp_path):
+    from peri_shpb.errors import PeriShpbError
+    with pytest.raises(PeriShpbError, match="--noise-bias must be one of bootstrap, simulated"):
+        D.diagnose(tmp_path, tmp_path / "out", noise_bias="median")

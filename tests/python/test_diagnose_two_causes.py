@@ -188,7 +188,8 @@ def test_the_studys_report_names_both_causes(tmp_path, fake):
     truth = {"rate_gc_linear": 30.0, "specimen_modulus": 350.0}
     tests = [SimpleNamespace(rate=r, peak_MPa=fake_peak(r, truth)) for r in RATES]
     options = SimpleNamespace(diagnose="quick", ranks=1, quiet=True, horizon=None,
-                              contact="hertz", surrogate=False, max_causes=2)
+                              contact="hertz", surrogate=False, max_causes=2,
+                              summary_noise="line")
     digest = diagnose_data(tmp_path, tests, options, jobs=1)
     assert digest["causes"] == ["rate_gc_linear", "specimen_modulus"]
     text = diagnosis_section(digest)
