@@ -251,10 +251,10 @@ SIMULATED_TRIM = 0.1
 
 def simulated_features(record, test: MeasuredTest, copies: int = BOOTSTRAP) -> np.ndarray:
     """The features of a simulated record as a noisy measurement of it would read them:
-    the median over `copies` copies with the test's gauge noise added (per sample, scaled
-    to the record's sampling), each copy's draws fixed by the test's seed and the copy's
-    index, so that every run of the test gets the same noise and the misfit profile stays
-    smooth; their trimmed mean (SIMULATED_TRIM)."""
+    the trimmed mean (SIMULATED_TRIM) over `copies` copies with the test's gauge noise
+    added (per sample, scaled to the record's sampling), each copy's draws fixed by the
+    test's seed and the copy's index, so that every run of the test gets the same noise and
+    the misfit profile stays smooth."""
     dt = float(np.median(np.diff(record.time_s)))
     scale = math.sqrt(test.sample_interval_s / dt) if test.sample_interval_s else 1.0
     rows = []
