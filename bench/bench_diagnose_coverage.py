@@ -15,7 +15,8 @@ sets and the nulls' largest scaled drops (their 95th percentile is the threshold
 false-positive rate, once there are enough). Writes DIR/coverage.json; runs are kept in
 DIR/case-<k>/ and reused when the bench is run again with the same --out.
 
-Usage: bench/bench_diagnose_coverage.py --out DIR [--cases 12] [--nulls 10] [--seed 0]
+Usage: bench/bench_diagnose_coverage.py --out DIR [--cases 12] [--nulls 10] [--null-offset K]
+       [--seed 0]
        [--effects LIST] [--candidates LIST] [--max-evaluations N] [--noise F]
        [--resolution R]
 """
@@ -47,16 +48,17 @@ def run(*args):
                          f"{proc.stderr[-2000:]}")
 
 
-def cases(count: int, nulls: int, seed: int, names: list) -> list:
+def cases(count: int, nulls: int, seed: int, names: list, null_offset: int = 0) -> list:
     """[(label, effect or None, planted value or None, seed)]: the effects in turn, then the
-    null sets."""
+    null sets null_offset + 1 .. null_offset + nulls (the same sets whatever the offset, so
+    that two calls can share the nulls between them and a later call reuses both)."""
     out = []
     for k in range(count):
         name = names[k % len(names)]
         rng = np.random.default_rng([seed, k])
         out.append((f"case-{k + 1}", name, blind_strength(rng, name),
                     int(rng.integers(1 << 30))))
-    for k in range(nulls):
+    for k in range(null_offset, null_offset + nulls):
         rng = np.random.default_rng([seed, 1000 + k])
         out.append((f"null-{k + 1}", None, None, int(rng.integers(1 << 30))))
     return out
@@ -132,6 +134,9 @@ def main() -> int:
     parser.add_argument("--out", type=Path, required=True, metavar="DIR")
     parser.add_argument("--cases", type=int, default=12)
     parser.add_argument("--nulls", type=int, default=10)
+    parser.add_argument("--null-offset", type=int, default=0, metavar="K",
+                        help="start at null set K+1 (two calls on separate cores share the "
+                             "nulls: --nulls 5 and --null-offset 5 --nulls 5)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--effects", type=lambda s: [x for x in s.split(",") if x],
                         default=list(EFFECTS), metavar="LIST",
@@ -149,7 +154,9 @@ def main() -> int:
     if unknown:
         parser.error(f"unknown effect(s) {', '.join(unknown)}: use {', '.join(EFFECTS)}")
     args.out.mkdir(parents=True, exist_ok=True)
-    todo = cases(args.cases, args.nulls, args.seed, args.effects)
+    if args.null_offset < 0:
+        parser.error(f"--null-offset must be 0 or more, not {args.null_offset}")
+    todo = cases(args.cases, args.nulls, args.seed, args.effects, args.null_offset)
     rows, nulls = [], []
     start = time.time()
     print(f"{args.cases} planted cases and {args.nulls} null sets, 2 tests each, "

@@ -48,3 +48,14 @@ def test_cases_cycle_through_the_effects_and_draw_inside_their_blind_ranges():
         assert any(lo <= value <= hi for lo, hi in EFFECTS[name].blind_ranges)
     assert len({c[3] for c in todo}) == len(todo)          # a seed each
     assert coverage.cases(12, 10, 0, list(EFFECTS)) == todo  # from the seed alone
+
+
+def test_an_offset_continues_the_same_null_sets():
+    """Two calls that split the nulls (one on each core) make the sets one call would."""
+    from peri_shpb.effects import EFFECTS
+    whole = coverage.cases(0, 10, 0, list(EFFECTS))
+    first = coverage.cases(0, 5, 0, list(EFFECTS))
+    second = coverage.cases(0, 5, 0, list(EFFECTS), null_offset=5)
+    assert first + second == whole
+    assert [c[0] for c in second] == [f"null-{k}" for k in range(6, 11)]
+    assert all(c[1] is None and c[2] is None for c in second)
