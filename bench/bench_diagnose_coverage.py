@@ -16,9 +16,8 @@ false-positive rate, once there are enough). Writes DIR/coverage.json; runs are 
 DIR/case-<k>/ and reused when the bench is run again with the same --out.
 
 Usage: bench/bench_diagnose_coverage.py --out DIR [--cases 12] [--nulls 10] [--null-offset K]
-       [--seed 0]
-       [--effects LIST] [--candidates LIST] [--max-evaluations N] [--noise F]
-       [--resolution R]
+       [--seed 0] [--effects LIST] [--candidates LIST] [--max-evaluations N] [--noise F]
+       [--resolution R] [--noise-bias bootstrap|simulated]
 """
 
 from __future__ import annotations
@@ -34,6 +33,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
+from peri_shpb.diagnose import NOISE_BIAS  # noqa: E402
 from peri_shpb.effects import EFFECTS, GC_LAWS, blind_strength  # noqa: E402
 from peri_shpb.selection import SIGNIFICANT_DELTA_CHI2  # noqa: E402
 
@@ -66,11 +66,12 @@ def cases(count: int, nulls: int, seed: int, names: list, null_offset: int = 0) 
 
 def diagnose_case(where: Path, name, value, seed: int, noise: float,
                   max_evaluations: int, candidates: list | None,
-                  amplitudes: tuple = AMPLITUDES, resolution: str = "quick") -> dict:
+                  amplitudes: tuple = AMPLITUDES, resolution: str = "quick",
+                  noise_bias: str = "bootstrap") -> dict:
     """The case's report.json, made or reused: `name` = `value` planted (None: nothing) in
     one test per pulse amplitude, diagnosed blind, first cause only, both at `resolution`
     (a coarser one than quick only for a quick form: it checks the path, not the
-    numbers)."""
+    numbers), with diagnose's --noise-bias `noise_bias`."""
     report = where / "diagnosis" / "report.json"
     if report.exists():
         return json.loads(report.read_text())
@@ -84,7 +85,7 @@ def diagnose_case(where: Path, name, value, seed: int, noise: float,
                 "--resolution", resolution, *effect)
     tried = ["--effects", ",".join(candidates)] if candidates else []
     run("diagnose", where / "lab", "--out", where / "diagnosis", "--max-causes", 1,
-        "--resolution", resolution,
+        "--resolution", resolution, "--noise-bias", noise_bias,
         "--max-evaluations", max_evaluations, *tried)
     return json.loads(report.read_text())
 
@@ -149,6 +150,9 @@ def main() -> int:
     parser.add_argument("--resolution", default="quick",
                         help="of the planted tests and the diagnosis (default quick; a "
                              "coarser spacing only for a quick form of the bench)")
+    parser.add_argument("--noise-bias", choices=list(NOISE_BIAS), default="bootstrap",
+                        help="diagnose's footing of simulated against noisy measured "
+                             "features (default bootstrap, diagnose's own default)")
     args = parser.parse_args()
     unknown = [n for n in args.effects + (args.candidates or []) if n not in EFFECTS]
     if unknown:
@@ -160,13 +164,14 @@ def main() -> int:
     rows, nulls = [], []
     start = time.time()
     print(f"{args.cases} planted cases and {args.nulls} null sets, 2 tests each, "
-          f"{100 * args.noise:g}% gauge noise, resolution {args.resolution}", flush=True)
+          f"{100 * args.noise:g}% gauge noise, resolution {args.resolution}, noise bias "
+          f"{args.noise_bias}", flush=True)
     made = 0              # cases diagnosed in this call: the pace leaves out reused ones
     for k, (label, name, value, seed) in enumerate(todo):
         reused = (args.out / label / "diagnosis" / "report.json").exists()
         report = diagnose_case(args.out / label, name, value, seed, args.noise,
                                args.max_evaluations, args.candidates,
-                               resolution=args.resolution)
+                               resolution=args.resolution, noise_bias=args.noise_bias)
         if name is None:
             nulls.append({"case": label, "cause": report["cause"],
                           "largest_scaled_drop": largest_scaled_drop(report)})
@@ -192,7 +197,8 @@ def main() -> int:
         print(f"[{elapsed / 60:5.1f} min, {left}] {line}", flush=True)
     summary = summarise(rows, nulls)
     (args.out / "coverage.json").write_text(json.dumps(
-        {"summary": summary, "cases": rows, "nulls": nulls}, indent=2) + "\n")
+        {"summary": summary, "noise_bias": args.noise_bias, "cases": rows, "nulls": nulls},
+        indent=2) + "\n")
 
     def pct(x):
         return "-" if x is None else f"{100 * x:.0f}%"

@@ -14,7 +14,7 @@ again with the same --out.
 
 Usage: bench/bench_diagnose_power.py --out DIR --effect NAME --strengths LIST
        [--noise 0.01,0.02] [--tests 3] [--seed 0] [--candidates LIST] [--max-evaluations N]
-       [--resolution R]
+       [--resolution R] [--noise-bias bootstrap|simulated]
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 sys.path.insert(0, str(ROOT / "bench"))
 from bench_diagnose_coverage import diagnose_case  # noqa: E402
+from peri_shpb.diagnose import NOISE_BIAS  # noqa: E402
 from peri_shpb.effects import EFFECTS, GC_LAWS  # noqa: E402
 from peri_shpb.selection import SIGNIFICANT_DELTA_CHI2  # noqa: E402
 
@@ -83,6 +84,9 @@ def main() -> int:
     parser.add_argument("--resolution", default="quick",
                         help="of the planted tests and the diagnosis (default quick; a "
                              "coarser spacing only for a quick form of the bench)")
+    parser.add_argument("--noise-bias", choices=list(NOISE_BIAS), default="bootstrap",
+                        help="diagnose's footing of simulated against noisy measured "
+                             "features (default bootstrap, diagnose's own default)")
     args = parser.parse_args()
     unknown = [n for n in args.candidates or [] if n not in EFFECTS]
     if unknown:
@@ -95,7 +99,8 @@ def main() -> int:
     unit = EFFECTS[args.effect].unit
     todo = [(s, n) for n in args.noise for s in args.strengths]
     print(f"{args.effect} at {len(args.strengths)} strengths x {len(args.noise)} noise levels, "
-          f"{args.tests} tests each, resolution {args.resolution}", flush=True)
+          f"{args.tests} tests each, resolution {args.resolution}, noise bias "
+          f"{args.noise_bias}", flush=True)
     rows, start, made = [], time.time(), 0
     for k, (strength, noise) in enumerate(todo):
         where = args.out / f"{args.effect}-{strength:g}-noise{noise:g}"
@@ -103,7 +108,7 @@ def main() -> int:
         seed = int(np.random.default_rng([args.seed, k]).integers(1 << 30))
         report = diagnose_case(where, args.effect, strength, seed, noise,
                                args.max_evaluations, args.candidates,
-                               amplitudes(args.tests), args.resolution)
+                               amplitudes(args.tests), args.resolution, args.noise_bias)
         rows.append(row_of(args.effect, strength, noise, report))
         r = rows[-1]
         made += not reused
@@ -119,7 +124,8 @@ def main() -> int:
               f"(threshold {SIGNIFICANT_DELTA_CHI2})", flush=True)
     weakest = {f"{n:g}": weakest_found(rows, args.strengths, n) for n in args.noise}
     (args.out / "power.json").write_text(json.dumps(
-        {"effect": args.effect, "unit": unit, "tests": args.tests, "rows": rows,
+        {"effect": args.effect, "unit": unit, "tests": args.tests,
+         "noise_bias": args.noise_bias, "rows": rows,
          "weakest_found": weakest}, indent=2) + "\n")
     for noise, found in weakest.items():
         print(f"weakest found at {100 * float(noise):g}% noise: "

@@ -59,3 +59,27 @@ def test_an_offset_continues_the_same_null_sets():
     assert first + second == whole
     assert [c[0] for c in second] == [f"null-{k}" for k in range(6, 11)]
     assert all(c[1] is None and c[2] is None for c in second)
+
+
+@pytest.mark.parametrize("footing", ["bootstrap", "simulated"])
+def test_a_case_is_diagnosed_with_the_footing_asked_for(tmp_path, monkeypatch, footing):
+    calls = []
+
+    def fake_run(*args):
+        calls.append([str(a) for a in args])
+        if args[0] == "diagnose":
+            report = tmp_path / "case" / "diagnosis" / "report.json"
+            report.parent.mkdir(parents=True)
+            report.write_text('{"cause": "none"}')
+
+    monkeypatch.setattr(coverage, "run", fake_run)
+    report = coverage.diagnose_case(tmp_path / "case", None, None, 7, 0.01, 3, None,
+                                    noise_bias=footing)
+    assert report == {"cause": "none"}
+    assert [c[0] for c in calls] == ["plant", "plant", "diagnose"]
+    diagnose = calls[-1]
+    assert diagnose[diagnose.index("--noise-bias") + 1] == footing
+    # made once: a second call reads the report and runs nothing
+    coverage.diagnose_case(tmp_path / "case", None, None, 7, 0.01, 3, None,
+                           noise_bias=footing)
+    assert len(calls) == 3
