@@ -1249,6 +1249,9 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
             "median_std_read": float(np.median(stds)) if stds else None,
             "points": {f: len(s) for f, s in simulator.surfaces.peaks.items()},
             "stops_out_of_reach": True}
+    elif summary is None:
+        # waveform tests only: each is simulated at its own measured pulse, no rate to tune
+        result["search"] = {"thorough": False, "waveform_tests_only": True}
     else:
         result["search"] = {"thorough": False, "rate_tolerance": rate_match.RATE_TOLERANCE,
                             "rate_accept_with_measured_sensitivity": rate_match.RATE_ACCEPT,

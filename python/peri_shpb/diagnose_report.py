@@ -165,6 +165,9 @@ def search_sentence(result: dict) -> str:
                 f"{100 * search['std_target']:.0f}% of its peak"
                 + (f" (largest read: {100 * largest:.2f}%)" if largest is not None else "")
                 + f"; {cost}.")
+    if search.get("waveform_tests_only"):
+        return (f"Runs: each evaluation simulates every waveform test at its measured pulse; "
+                f"{runs.get('made', 0)} runs ({runs.get('reused', 0)} reused).")
     how = ("every summary row's pulse tuned to its rate within "
            f"{100 * search['rate_tolerance']:.0f}% (the long search)" if search.get("thorough")
            else "each evaluation of a summary row tuned to its rate")
