@@ -186,9 +186,10 @@ def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP,
     """Features of a test and their noise: `copies` copies with noise of each gauge's own
     level added, reduced again. `noise_bias` (NOISE_BIAS): "bootstrap" takes the copies'
     mean shift off the features; "simulated" leaves them as recorded, for the simulated
-    records get the same noise (simulated_features). The copies are reduced over the part of the record the
-    reduction reads (read_window_end; checked to give the same features), so that a long
-    record costs the time and memory of its first passage; `say` gets progress lines."""
+    records get the same noise (simulated_features). The copies are reduced over the part
+    of the record the reduction reads (read_window_end; checked to give the same features),
+    so that a long record costs the time and memory of its first passage; `say` gets
+    progress lines."""
     say = say or (lambda text: None)
     reduction = reduce_smoothed(test)
     span = min(2.0 * reduction.time_to_peak_s + 5e-6,
@@ -328,6 +329,12 @@ def check_search(thorough: bool, surrogate: bool):
     if thorough and surrogate:
         raise PeriShpbError("--thorough and --surrogate exclude each other: the long search "
                             "tunes every row, the surrogate tunes none")
+
+
+def check_choice(option: str, value: str, registry: dict):
+    """A sub-model picked by name: `value` must name an entry of `registry`."""
+    if value not in registry:
+        raise PeriShpbError(f"{option} must be one of {', '.join(registry)}, not {value}")
 
 
 class Simulator:
@@ -1072,12 +1079,8 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
     (selection.SUMMARY_NOISE). `noise_bias`: how the gauge noise's bias of a waveform test's
     features is dealt with (NOISE_BIAS)."""
     check_search(thorough, surrogate)
-    if noise_bias not in NOISE_BIAS:
-        raise PeriShpbError(f"--noise-bias must be one of {', '.join(NOISE_BIAS)}, not "
-                            f"{noise_bias}")
-    if summary_noise not in SUMMARY_NOISE:
-        raise PeriShpbError(f"--summary-noise must be one of {', '.join(SUMMARY_NOISE)}, not "
-                            f"{summary_noise}")
+    check_choice("--noise-bias", noise_bias, NOISE_BIAS)
+    check_choice("--summary-noise", summary_noise, SUMMARY_NOISE)
     if max_causes not in (1, 2):
         raise PeriShpbError(f"--max-causes must be 1 or 2, not {max_causes}")
     horizon = resolve_horizon(resolution, horizon)
