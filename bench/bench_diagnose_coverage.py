@@ -90,6 +90,20 @@ def diagnose_case(where: Path, name, value, seed: int, noise: float,
     return json.loads(report.read_text())
 
 
+def add_diagnosis_options(parser):
+    """The options of diagnose_case's diagnosis, shared with the power bench."""
+    parser.add_argument("--candidates", type=lambda s: [x for x in s.split(",") if x],
+                        metavar="LIST", help="the extensions diagnose tries (default: all; "
+                        "a subset for a quick form)")
+    parser.add_argument("--max-evaluations", type=int, default=5)
+    parser.add_argument("--resolution", default="quick",
+                        help="of the planted tests and the diagnosis (default quick; a "
+                             "coarser spacing only for a quick form of the bench)")
+    parser.add_argument("--noise-bias", choices=list(NOISE_BIAS), default="bootstrap",
+                        help="diagnose's footing of simulated against noisy measured "
+                             "features (default bootstrap, diagnose's own default)")
+
+
 def pull(name: str, value: float, entry: dict) -> float | None:
     """(u_fit - u_true) / sigma_u in the search's coordinate; None without an uncertainty."""
     search = EFFECTS[name].search
@@ -142,17 +156,8 @@ def main() -> int:
     parser.add_argument("--effects", type=lambda s: [x for x in s.split(",") if x],
                         default=list(EFFECTS), metavar="LIST",
                         help="effects the cases cycle through (default: the registry's)")
-    parser.add_argument("--candidates", type=lambda s: [x for x in s.split(",") if x],
-                        metavar="LIST", help="the extensions diagnose tries (default: all; "
-                        "a subset for a quick form)")
-    parser.add_argument("--max-evaluations", type=int, default=5)
     parser.add_argument("--noise", type=float, default=0.01)
-    parser.add_argument("--resolution", default="quick",
-                        help="of the planted tests and the diagnosis (default quick; a "
-                             "coarser spacing only for a quick form of the bench)")
-    parser.add_argument("--noise-bias", choices=list(NOISE_BIAS), default="bootstrap",
-                        help="diagnose's footing of simulated against noisy measured "
-                             "features (default bootstrap, diagnose's own default)")
+    add_diagnosis_options(parser)
     args = parser.parse_args()
     unknown = [n for n in args.effects + (args.candidates or []) if n not in EFFECTS]
     if unknown:

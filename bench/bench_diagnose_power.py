@@ -30,8 +30,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 sys.path.insert(0, str(ROOT / "bench"))
-from bench_diagnose_coverage import diagnose_case  # noqa: E402
-from peri_shpb.diagnose import NOISE_BIAS  # noqa: E402
+from bench_diagnose_coverage import add_diagnosis_options, diagnose_case  # noqa: E402
 from peri_shpb.effects import EFFECTS, GC_LAWS  # noqa: E402
 from peri_shpb.selection import SIGNIFICANT_DELTA_CHI2  # noqa: E402
 
@@ -77,16 +76,7 @@ def main() -> int:
                         help="gauge noise, relative to each gauge's largest reading")
     parser.add_argument("--tests", type=int, default=3)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--candidates", type=lambda s: [x for x in s.split(",") if x],
-                        metavar="LIST", help="the extensions diagnose tries (default: all; "
-                        "a subset for a quick form)")
-    parser.add_argument("--max-evaluations", type=int, default=5)
-    parser.add_argument("--resolution", default="quick",
-                        help="of the planted tests and the diagnosis (default quick; a "
-                             "coarser spacing only for a quick form of the bench)")
-    parser.add_argument("--noise-bias", choices=list(NOISE_BIAS), default="bootstrap",
-                        help="diagnose's footing of simulated against noisy measured "
-                             "features (default bootstrap, diagnose's own default)")
+    add_diagnosis_options(parser)
     args = parser.parse_args()
     unknown = [n for n in args.candidates or [] if n not in EFFECTS]
     if unknown:
