@@ -23,9 +23,21 @@ def features_of(test):
     return D.feature_vector(reduction, 2.0 * reduction.time_to_peak_s + 5e-6)
 
 
+def clean_peak():
+    """The noiseless record and its peak: what every noisy one is compared with."""
+    clean, _ = make_synthetic_test(SyntheticSpec(noise_std=0.0, seed=0))
+    return clean, features_of(clean)[PEAK]
+
+
+def noisy_measurement(seed: int, noise_bias: str = "bootstrap"):
+    """A synthetic test at NOISE, and diagnose's measurement of it (the copies' seed is the
+    test's)."""
+    test, _ = make_synthetic_test(SyntheticSpec(noise_std=NOISE, seed=seed))
+    return test, D.measure_waveform_test(test, seed=seed, noise_bias=noise_bias)
+
+
 def test_the_bias_taken_off_is_the_copies_mean_shift():
-    test, _ = make_synthetic_test(SyntheticSpec(noise_std=NOISE, seed=1))
-    measured = D.measure_waveform_test(test, seed=1)
+    test, measured = noisy_measurement(1)
     raw = features_of(test)
     finite = np.isfinite(raw)
     assert np.allclose((measured.values + measured.noise_bias)[finite], raw[finite])
@@ -33,12 +45,10 @@ def test_the_bias_taken_off_is_the_copies_mean_shift():
 
 
 def test_taking_the_bias_off_brings_a_noisy_peak_closer_to_the_noiseless_one():
-    clean, _ = make_synthetic_test(SyntheticSpec(noise_std=0.0, seed=0))
-    truth = features_of(clean)[PEAK]
+    _, truth = clean_peak()
     raw, corrected = [], []
     for seed in range(1, 9):
-        test, _ = make_synthetic_test(SyntheticSpec(noise_std=NOISE, seed=seed))
-        measured = D.measure_waveform_test(test, seed=seed)
+        _, measured = noisy_measurement(seed)
         corrected.append(measured.values[PEAK] - truth)
         raw.append(measured.values[PEAK] + measured.noise_bias[PEAK] - truth)
     # measured 2026-12-24: +6.55 MPa read high on average (sd 2.0) before, +3.68 (sd 2.4)
@@ -70,8 +80,7 @@ def test_the_noise_carries_the_bias_estimates_own_scatter(monkeypatch):
 # gets the test's noise instead (diagnose.simulated_features)
 
 def test_simulated_mode_leaves_the_measured_features_as_recorded():
-    test, _ = make_synthetic_test(SyntheticSpec(noise_std=NOISE, seed=1))
-    measured = D.measure_waveform_test(test, seed=1, noise_bias="simulated")
+    test, measured = noisy_measurement(1, "simulated")
     raw = features_of(test)
     finite = np.isfinite(raw)
     assert np.allclose(measured.values[finite], raw[finite])
@@ -80,12 +89,10 @@ def test_simulated_mode_leaves_the_measured_features_as_recorded():
 
 
 def test_a_clean_record_with_the_tests_noise_reads_as_the_noisy_records_do():
-    clean, _ = make_synthetic_test(SyntheticSpec(noise_std=0.0, seed=0))
-    truth = features_of(clean)[PEAK]
+    clean, truth = clean_peak()
     against_clean, against_simulated = [], []
     for seed in range(1, 17):
-        test, _ = make_synthetic_test(SyntheticSpec(noise_std=NOISE, seed=seed))
-        measured = D.measure_waveform_test(test, seed=seed, noise_bias="simulated")
+        _, measured = noisy_measurement(seed, "simulated")
         simulated = D.simulated_features(clean, measured)
         # the same draws for every run of the test: a second read is identical
         assert np.array_equal(simulated, D.simulated_features(clean, measured),
