@@ -18,7 +18,6 @@ Usage: bench/bench_noise_bias.py CLEAN NOISY [--copies 40] [--multiples 0.5,1,1.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -28,9 +27,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 from peri_shpb.data import load_test  # noqa: E402
-from peri_shpb.diagnose import (feature_vector, gauge_noise, measure_waveform_test,  # noqa: E402
-                                reduce_smoothed)
-from peri_shpb.errors import ReductionError  # noqa: E402
+from peri_shpb.diagnose import (feature_vector, features_with_noise, gauge_noise,  # noqa: E402
+                                measure_waveform_test, reduce_smoothed)
 from peri_shpb.features import FEATURES  # noqa: E402
 
 SHOWN = ("peak_stress_MPa", "strain_rate_per_s", "loading_rate_MPa_per_us",
@@ -46,13 +44,11 @@ def shifts(clean, noise: dict, span: float, multiples, copies: int, seed: int) -
     for k in multiples:
         rows = []
         for _ in range(copies):
-            copy = dataclasses.replace(clean, **{
-                name: getattr(clean, name) + rng.normal(0.0, k * level, clean.time_s.size)
-                for name, level in noise.items()})
-            try:
-                rows.append(feature_vector(reduce_smoothed(copy), span))
-            except ReductionError:
-                pass
+            features = features_with_noise(clean, {
+                name: rng.normal(0.0, k * level, clean.time_s.size)
+                for name, level in noise.items()}, span)
+            if features is not None:
+                rows.append(features)
         rows = np.array(rows) - reference
         out[k] = (np.nanmean(rows, axis=0), np.nanstd(rows, axis=0) / np.sqrt(len(rows)),
                   np.nanmedian(rows, axis=0))

@@ -181,6 +181,18 @@ def same_features(a: np.ndarray, b: np.ndarray) -> bool:
                 np.allclose(a[~np.isnan(a)], b[~np.isnan(b)], rtol=1e-9, atol=0.0))
 
 
+def features_with_noise(record, added: dict, span: float) -> np.ndarray | None:
+    """The features of `record` with `added` ({gauge: samples}) added to its gauges, None
+    where the reduction fails on the noisy copy: one noisy copy of the bootstrap or of a
+    simulated record (simulated_features)."""
+    copy = dataclasses.replace(record, **{name: getattr(record, name) + samples
+                                          for name, samples in added.items()})
+    try:
+        return feature_vector(reduce_smoothed(copy), span)
+    except ReductionError:
+        return None
+
+
 def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP,
                           noise_bias: str = "bootstrap") -> MeasuredTest:
     """Features of a test and their noise: `copies` copies with noise of each gauge's own
@@ -207,13 +219,11 @@ def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP,
     samples = []
     for k in range(copies):
         # the noise is drawn for the whole record, as always, and cut with it
-        copy = dataclasses.replace(window, **{
-            name: getattr(window, name) + rng.normal(0.0, level, size)[:window.time_s.size]
-            for name, level in noise.items()})
-        try:
-            samples.append(feature_vector(reduce_smoothed(copy), span))
-        except ReductionError:
-            pass
+        features = features_with_noise(window, {
+            name: rng.normal(0.0, level, size)[:window.time_s.size]
+            for name, level in noise.items()}, span)
+        if features is not None:
+            samples.append(features)
         if (k + 1) % 8 == 0 and k + 1 < copies:
             say(f"  {test.name}: noisy copy {k + 1}/{copies}")
     if len(samples) < copies // 2:
@@ -260,14 +270,12 @@ def simulated_features(record, test: MeasuredTest, copies: int = BOOTSTRAP) -> n
     scale = math.sqrt(test.sample_interval_s / dt) if test.sample_interval_s else 1.0
     rows = []
     for k in range(copies):
-        copy = dataclasses.replace(record, **{
-            name: getattr(record, name) + np.random.default_rng(
-                [test.noise_seed, k, g]).normal(0.0, level * scale, record.time_s.size)
-            for g, (name, level) in enumerate(sorted(test.gauge_noise.items()))})
-        try:
-            rows.append(feature_vector(reduce_smoothed(copy), test.span_s))
-        except ReductionError:
-            pass
+        features = features_with_noise(record, {
+            name: np.random.default_rng([test.noise_seed, k, g]).normal(
+                0.0, level * scale, record.time_s.size)
+            for g, (name, level) in enumerate(sorted(test.gauge_noise.items()))}, test.span_s)
+        if features is not None:
+            rows.append(features)
     if len(rows) < copies // 2:
         return np.full(len(FEATURES) + len(WAVE_KEYS), math.nan)
     rows = np.array(rows)
