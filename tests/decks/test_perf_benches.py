@@ -189,14 +189,19 @@ def test_diagnose_power_quick_form(tmp_path):
     assert sorted(p.name for p in (runs / "lab").iterdir()) == ["test1", "test2"]
 
 
+def plant_on_the_quick_forms_grid(out, noise: str):
+    """One simulated lab test at 30 1/s and 300 MPa, with `noise`, seed 4, in `out`."""
+    proc = subprocess.run([str(ROOT / "bin" / "peri-shpb"), "plant", "--rate", "30",
+                           "--amplitude", "300e6", "--noise", noise, "--seed", "4", "--out",
+                           str(out), "--resolution", QUICK_FORM_GRID],
+                          env=ENV, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+
+
 def test_feature_covariance_quick_form(tmp_path):
     # one planted test on the quick forms' grid, 8 noisy copies: the noise's correlation and
     # the effective numbers of independent features, within their bounds
-    proc = subprocess.run([str(ROOT / "bin" / "peri-shpb"), "plant", "--rate", "30",
-                           "--amplitude", "300e6", "--noise", "0.01", "--seed", "4", "--out",
-                           str(tmp_path / "test1"), "--resolution", QUICK_FORM_GRID],
-                          env=ENV, capture_output=True, text=True, timeout=600)
-    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    plant_on_the_quick_forms_grid(tmp_path / "test1", "0.01")
     out = bench("bench_feature_covariance.py", str(tmp_path / "test1"), "--copies", "8",
                 "--json", str(tmp_path / "c.json"))
     assert re.search(r"test1: \d+ features worth [0-9.]+ independent ones in the noise", out)
@@ -210,12 +215,7 @@ def test_noise_bias_quick_form(tmp_path):
     # a clean and a noisy test of one simulation on the quick forms' grid, 8 copies at two
     # multiples of the noise: the shifts, their errors and the bootstrap's estimate
     for name, noise in (("clean", "0"), ("noisy", "0.01")):
-        proc = subprocess.run([str(ROOT / "bin" / "peri-shpb"), "plant", "--rate", "30",
-                               "--amplitude", "300e6", "--noise", noise, "--seed", "4",
-                               "--out", str(tmp_path / name), "--resolution",
-                               QUICK_FORM_GRID], env=ENV, capture_output=True, text=True,
-                              timeout=600)
-        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+        plant_on_the_quick_forms_grid(tmp_path / name, noise)
     out = bench("bench_noise_bias.py", str(tmp_path / "clean"), str(tmp_path / "noisy"),
                 "--copies", "8", "--multiples", "1,2", "--json", str(tmp_path / "b.json"))
     assert re.search(r"k = 1: peak_stress_MPa [-+][0-9.e+-]+ \+- [0-9.e+-]+ \[", out), out
