@@ -16,7 +16,7 @@ false-positive rate, once there are enough). Writes DIR/coverage.json; runs are 
 DIR/case-<k>/ and reused when the bench is run again with the same --out.
 
 Usage: bench/bench_diagnose_coverage.py --out DIR [--cases 12] [--nulls 10] [--null-offset K]
-       [--seed 0] [--effects LIST] [--candidates LIST] [--max-evaluations N] [--noise F]
+       [--case-offset K] [--seed 0] [--effects LIST] [--candidates LIST] [--max-evaluations N] [--noise F]
        [--resolution R] [--noise-bias bootstrap|simulated]
 """
 
@@ -33,7 +33,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
-from peri_shpb.diagnose import NOISE_BIAS  # noqa: E402
+from peri_shpb.diagnose import DEFAULT_NOISE_BIAS, NOISE_BIAS  # noqa: E402
 from peri_shpb.effects import EFFECTS, GC_LAWS, blind_strength  # noqa: E402
 from peri_shpb.selection import SIGNIFICANT_DELTA_CHI2  # noqa: E402
 
@@ -48,12 +48,14 @@ def run(*args):
                          f"{proc.stderr[-2000:]}")
 
 
-def cases(count: int, nulls: int, seed: int, names: list, null_offset: int = 0) -> list:
-    """[(label, effect or None, planted value or None, seed)]: the effects in turn, then the
-    null sets null_offset + 1 .. null_offset + nulls (the same sets whatever the offset, so
-    that two calls can share the nulls between them and a later call reuses both)."""
+def cases(count: int, nulls: int, seed: int, names: list, null_offset: int = 0,
+          case_offset: int = 0) -> list:
+    """[(label, effect or None, planted value or None, seed)]: the planted cases
+    case_offset + 1 .. case_offset + count, the effects in turn, then the null sets
+    null_offset + 1 .. null_offset + nulls (the same sets whatever the offsets, so that two
+    calls can share the cases and nulls between them and a later call reuses both)."""
     out = []
-    for k in range(count):
+    for k in range(case_offset, case_offset + count):
         name = names[k % len(names)]
         rng = np.random.default_rng([seed, k])
         out.append((f"case-{k + 1}", name, blind_strength(rng, name),
@@ -67,7 +69,7 @@ def cases(count: int, nulls: int, seed: int, names: list, null_offset: int = 0) 
 def diagnose_case(where: Path, name, value, seed: int, noise: float,
                   max_evaluations: int, candidates: list | None,
                   amplitudes: tuple = AMPLITUDES, resolution: str = "quick",
-                  noise_bias: str = "bootstrap") -> dict:
+                  noise_bias: str = DEFAULT_NOISE_BIAS) -> dict:
     """The case's report.json, made or reused: `name` = `value` planted (None: nothing) in
     one test per pulse amplitude, diagnosed blind, first cause only, both at `resolution`
     (a coarser one than quick only for a quick form: it checks the path, not the
@@ -99,9 +101,9 @@ def add_diagnosis_options(parser):
     parser.add_argument("--resolution", default="quick",
                         help="of the planted tests and the diagnosis (default quick; a "
                              "coarser spacing only for a quick form of the bench)")
-    parser.add_argument("--noise-bias", choices=list(NOISE_BIAS), default="bootstrap",
+    parser.add_argument("--noise-bias", choices=list(NOISE_BIAS), default=DEFAULT_NOISE_BIAS,
                         help="diagnose's footing of simulated against noisy measured "
-                             "features (default bootstrap, diagnose's own default)")
+                             f"features (default {DEFAULT_NOISE_BIAS}, diagnose's own)")
 
 
 def pull(name: str, value: float, entry: dict) -> float | None:
@@ -152,6 +154,8 @@ def main() -> int:
     parser.add_argument("--null-offset", type=int, default=0, metavar="K",
                         help="start at null set K+1 (two calls on separate cores share the "
                              "nulls: --nulls 5 and --null-offset 5 --nulls 5)")
+    parser.add_argument("--case-offset", type=int, default=0, metavar="K",
+                        help="start at planted case K+1 (as --null-offset for the cases)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--effects", type=lambda s: [x for x in s.split(",") if x],
                         default=list(EFFECTS), metavar="LIST",
@@ -163,9 +167,12 @@ def main() -> int:
     if unknown:
         parser.error(f"unknown effect(s) {', '.join(unknown)}: use {', '.join(EFFECTS)}")
     args.out.mkdir(parents=True, exist_ok=True)
-    if args.null_offset < 0:
-        parser.error(f"--null-offset must be 0 or more, not {args.null_offset}")
-    todo = cases(args.cases, args.nulls, args.seed, args.effects, args.null_offset)
+    for option in ("null_offset", "case_offset"):
+        if getattr(args, option) < 0:
+            parser.error(f"--{option.replace('_', '-')} must be 0 or more, not "
+                         f"{getattr(args, option)}")
+    todo = cases(args.cases, args.nulls, args.seed, args.effects, args.null_offset,
+                 args.case_offset)
     rows, nulls = [], []
     start = time.time()
     print(f"{args.cases} planted cases and {args.nulls} null sets, 2 tests each, "

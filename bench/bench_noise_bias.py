@@ -68,7 +68,7 @@ def main() -> int:
     if args.copies < 4:
         parser.error("--copies must be at least 4")
     noisy = load_test(args.noisy)
-    measured = measure_waveform_test(noisy, args.seed)
+    measured = measure_waveform_test(noisy, args.seed, noise_bias="bootstrap")
     levels = gauge_noise(noisy, reduce_smoothed(noisy).separation.foot.foot_time_s)
     clean = load_test(args.clean)
     table = shifts(clean, levels, measured.span_s, args.multiples, args.copies, args.seed)

@@ -36,8 +36,9 @@ foreach(test_file ${DECK_TESTS})
   get_filename_component(test_name ${test_file} NAME_WE)
   if(test_name STREQUAL "test_diagnose_blind")
     foreach(case ${DIAGNOSE_BLIND_CASES})
+      # -rP: a passing case prints its fits too, so that CI's log holds the blind figures
       add_test(NAME deck.${test_name}.${case}
-        COMMAND ${PYTHON_EXE} -m pytest -q -p no:cacheprovider ${test_file} -k "[${case}]"
+        COMMAND ${PYTHON_EXE} -m pytest -q -rP -p no:cacheprovider ${test_file} -k "[${case}]"
         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks)
       # the longest first (ctest runs by descending COST when it has no timings of its own,
       # as in a fresh clone), so that no long case starts last and runs alone: a pair took

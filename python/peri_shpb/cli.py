@@ -435,7 +435,7 @@ def run_compare(args) -> int:
 
 
 def add_diagnose_command(subparsers):
-    from .diagnose import CANDIDATES, NOISE_BIAS
+    from .diagnose import CANDIDATES, DEFAULT_NOISE_BIAS, NOISE_BIAS
     from .selection import SUMMARY_NOISE
     from .simulate import EFFECTS
 
@@ -480,11 +480,11 @@ def add_diagnose_command(subparsers):
                              "straight line in the rate (line, the default), or about the "
                              "line through each peak's neighbours, which assumes no rate law "
                              "(local); the report gives both")
-    parser.add_argument("--noise-bias", choices=list(NOISE_BIAS), default="bootstrap",
-                        help="the bias gauge noise gives a waveform test's features: taken "
-                             "off the measured ones as the noisy copies' mean shift "
-                             "(bootstrap, the default), or given to the simulated ones too, "
-                             "the test's noise added to every run (simulated)")
+    parser.add_argument("--noise-bias", choices=list(NOISE_BIAS), default=DEFAULT_NOISE_BIAS,
+                        help="the bias gauge noise gives a waveform test's features: given "
+                             "to the simulated ones too, the test's noise added to every run "
+                             f"(simulated), or taken off the measured ones as the noisy "
+                             f"copies' mean shift (bootstrap); default {DEFAULT_NOISE_BIAS}")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     parser.add_argument("--jobs", type=int, help="runs at a time (default: cores / ranks)")
     parser.set_defaults(handler=run_diagnose)

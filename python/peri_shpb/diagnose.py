@@ -71,6 +71,10 @@ NOISE_BIAS = {
     "simulated": "each test's gauge noise added to every simulated record of it (the same "
                  f"draws for every run), the trimmed mean of {BOOTSTRAP} such copies' features "
                  "compared with the measured features as recorded"}
+# simulated since 2026-12-24: no false positive in 20 null sets against one with the
+# bootstrap's, whose correction has the strain rate's bias the wrong way round and gives the
+# apparent modulus a spurious one (doc/peri_shpb_diagnose.rst, "A known defect")
+DEFAULT_NOISE_BIAS = "simulated"
 # a sensitivity of the peak to the rate measured at one value of an effect stands for values
 # up to this factor away (diagnose.Simulator.known_sensitivity)
 NEAR_SENSITIVITY = 1.5
@@ -194,7 +198,7 @@ def features_with_noise(record, added: dict, span: float) -> np.ndarray | None:
 
 
 def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP,
-                          noise_bias: str = "bootstrap") -> MeasuredTest:
+                          noise_bias: str = DEFAULT_NOISE_BIAS) -> MeasuredTest:
     """Features of a test and their noise: `copies` copies with noise of each gauge's own
     level added, reduced again. `noise_bias` (NOISE_BIAS): "bootstrap" takes the copies'
     mean shift off the features; "simulated" leaves them as recorded, for the simulated
@@ -351,7 +355,7 @@ class Simulator:
     def __init__(self, out: Path, resolution: str, nranks: int, jobs: int, quiet: bool,
                  horizon: float | None | str = RESOLUTION_HORIZON,
                  contact: str = DEFAULT_CONTACT, thorough: bool = False,
-                 surrogate: bool = False, noise_bias: str = "bootstrap"):
+                 surrogate: bool = False, noise_bias: str = DEFAULT_NOISE_BIAS):
         # thorough: a summary row's run is tuned to RATE_TOLERANCE and its peak taken as it
         # is (the long search); its runs live apart, since their features differ.
         # surrogate: summary rows are read off a Gaussian process of the runs (surrogate.py)
@@ -1080,7 +1084,7 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
              contact: str = DEFAULT_CONTACT, thorough: bool = False,
              surrogate: bool = False, max_causes: int = 2,
              baseline_effects: dict | None = None, summary_noise: str = "line",
-             noise_bias: str = "bootstrap") -> dict:
+             noise_bias: str = DEFAULT_NOISE_BIAS) -> dict:
     """`baseline_effects`: effects that are part of the baseline model, known properties of
     the set-up (the bars' dispersion for their diameter, say): in every run, and not among
     the candidates. `summary_noise`: how a summary table's noise is estimated

@@ -61,6 +61,16 @@ def test_an_offset_continues_the_same_null_sets():
     assert all(c[1] is None and c[2] is None for c in second)
 
 
+def test_an_offset_continues_the_same_planted_cases():
+    """Cases split over two calls are the cases of one call: same effects, values, seeds."""
+    from peri_shpb.effects import EFFECTS
+    whole = coverage.cases(12, 0, 0, list(EFFECTS))
+    first = coverage.cases(6, 0, 0, list(EFFECTS))
+    second = coverage.cases(6, 0, 0, list(EFFECTS), case_offset=6)
+    assert first + second == whole
+    assert [c[0] for c in second] == [f"case-{k}" for k in range(7, 13)]
+
+
 @pytest.mark.parametrize("footing", ["bootstrap", "simulated"])
 def test_a_case_is_diagnosed_with_the_footing_asked_for(tmp_path, monkeypatch, footing):
     calls = []

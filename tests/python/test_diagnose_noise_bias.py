@@ -71,7 +71,7 @@ def test_the_noise_carries_the_bias_estimates_own_scatter(monkeypatch):
         return out
 
     monkeypatch.setattr(D.np, "nanstd", recording)
-    measured = D.measure_waveform_test(test, seed=2)
+    measured = D.measure_waveform_test(test, seed=2, noise_bias="bootstrap")
     assert measured.noise == pytest.approx(spreads[-1] * math.sqrt(1 + 1 / D.BOOTSTRAP),
                                            nan_ok=True)
 
