@@ -50,25 +50,19 @@ def test_cases_cycle_through_the_effects_and_draw_inside_their_blind_ranges():
     assert coverage.cases(12, 10, 0, list(EFFECTS)) == todo  # from the seed alone
 
 
-def test_an_offset_continues_the_same_null_sets():
-    """Two calls that split the nulls (one on each core) make the sets one call would."""
+@pytest.mark.parametrize("kind", ["null", "case"])
+def test_an_offset_continues_the_same_sets(kind):
+    """Two calls that split the nulls or the planted cases (one on each core) make the sets
+    one call would: same effects, values and seeds, labelled on from the offset."""
     from peri_shpb.effects import EFFECTS
-    whole = coverage.cases(0, 10, 0, list(EFFECTS))
-    first = coverage.cases(0, 5, 0, list(EFFECTS))
-    second = coverage.cases(0, 5, 0, list(EFFECTS), null_offset=5)
-    assert first + second == whole
-    assert [c[0] for c in second] == [f"null-{k}" for k in range(6, 11)]
-    assert all(c[1] is None and c[2] is None for c in second)
 
-
-def test_an_offset_continues_the_same_planted_cases():
-    """Cases split over two calls are the cases of one call: same effects, values, seeds."""
-    from peri_shpb.effects import EFFECTS
-    whole = coverage.cases(12, 0, 0, list(EFFECTS))
-    first = coverage.cases(6, 0, 0, list(EFFECTS))
-    second = coverage.cases(6, 0, 0, list(EFFECTS), case_offset=6)
+    def make(count, offset=0):
+        counts = (0, count) if kind == "null" else (count, 0)
+        return coverage.cases(*counts, 0, list(EFFECTS), **{f"{kind}_offset": offset})
+    whole, first, second = make(10), make(5), make(5, offset=5)
     assert first + second == whole
-    assert [c[0] for c in second] == [f"case-{k}" for k in range(7, 13)]
+    assert [c[0] for c in second] == [f"{kind}-{k}" for k in range(6, 11)]
+    assert all((c[1] is None) == (kind == "null") for c in second)
 
 
 @pytest.mark.parametrize("footing", ["bootstrap", "simulated"])
