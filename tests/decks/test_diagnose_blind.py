@@ -83,6 +83,13 @@ def plant_and_diagnose(tmp_path, rng, planted: dict, max_causes: int = 2
         print(f"  {name}: {p['value']:.4g} +- {p['uncertainty']} (curvature "
               f"{p['uncertainty_curvature']}, jackknife {p['uncertainty_jackknife']}) {p['unit']}")
     print(f"  second cause: {report['second_cause']}")
+    joint = report.get("joint") or {}
+    for name, p in joint.get("parameters", {}).items():
+        print(f"  joint {name}: {p['value']:.4g} +- {p['uncertainty']} (held "
+              f"{p['uncertainty_held']}) {p['unit']}")
+    if joint:
+        print(f"  joint correlation {joint['correlation']}, misfit {joint['misfit']}, "
+              f"{joint['stopped']}")
     return report, out
 
 
