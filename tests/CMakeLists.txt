@@ -56,13 +56,14 @@ foreach(test_file ${DECK_TESTS})
     endforeach()
     continue()
   endif()
+  # --durations: the log names the slowest tests of each module, where CI time can be cut
   add_test(NAME deck.${test_name}
-    COMMAND ${PYTHON_EXE} -m pytest -q -p no:cacheprovider ${test_file}
+    COMMAND ${PYTHON_EXE} -m pytest -q --durations=5 -p no:cacheprovider ${test_file}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks)
-  # the quick forms of the benchmarks: 636 s in CI before two diagnosis benches moved to a
-  # coarser grid, still the longest entry after the blind cases
+  # the quick forms of the benchmarks: 899 s in CI on 2026-12-24, the longest entry after
+  # the blind pairs
   if(test_name STREQUAL "test_perf_benches")
-    set_tests_properties(deck.${test_name} PROPERTIES COST 640)
+    set_tests_properties(deck.${test_name} PROPERTIES COST 900)
   endif()
   set_tests_properties(deck.${test_name} PROPERTIES LABELS deck TIMEOUT 1200
     ENVIRONMENT "PERI_SHPB_BUILD=${CMAKE_BINARY_DIR};PERI_SHPB_ROOT=${PROJECT_SOURCE_DIR}")
