@@ -16,8 +16,8 @@ false-positive rate, once there are enough). Writes DIR/coverage.json; runs are 
 DIR/case-<k>/ and reused when the bench is run again with the same --out.
 
 Usage: bench/bench_diagnose_coverage.py --out DIR [--cases 12] [--nulls 10] [--null-offset K]
-       [--case-offset K] [--seed 0] [--effects LIST] [--candidates LIST] [--max-evaluations N] [--noise F]
-       [--resolution R] [--noise-bias bootstrap|simulated]
+       [--case-offset K] [--seed 0] [--effects LIST] [--candidates LIST]
+       [--max-evaluations N] [--noise F] [--resolution R] [--noise-bias simulated|bootstrap]
 """
 
 from __future__ import annotations
@@ -166,11 +166,11 @@ def main() -> int:
     unknown = [n for n in args.effects + (args.candidates or []) if n not in EFFECTS]
     if unknown:
         parser.error(f"unknown effect(s) {', '.join(unknown)}: use {', '.join(EFFECTS)}")
-    args.out.mkdir(parents=True, exist_ok=True)
     for option in ("null_offset", "case_offset"):
         if getattr(args, option) < 0:
             parser.error(f"--{option.replace('_', '-')} must be 0 or more, not "
                          f"{getattr(args, option)}")
+    args.out.mkdir(parents=True, exist_ok=True)
     todo = cases(args.cases, args.nulls, args.seed, args.effects, args.null_offset,
                  args.case_offset)
     rows, nulls = [], []

@@ -14,7 +14,7 @@ again with the same --out.
 
 Usage: bench/bench_diagnose_power.py --out DIR --effect NAME --strengths LIST
        [--noise 0.01,0.02] [--tests 3] [--seed 0] [--candidates LIST] [--max-evaluations N]
-       [--resolution R] [--noise-bias bootstrap|simulated]
+       [--resolution R] [--noise-bias simulated|bootstrap]
 """
 
 from __future__ import annotations

@@ -483,7 +483,7 @@ def add_diagnose_command(subparsers):
     parser.add_argument("--noise-bias", choices=list(NOISE_BIAS), default=DEFAULT_NOISE_BIAS,
                         help="the bias gauge noise gives a waveform test's features: given "
                              "to the simulated ones too, the test's noise added to every run "
-                             f"(simulated), or taken off the measured ones as the noisy "
+                             "(simulated), or taken off the measured ones as the noisy "
                              f"copies' mean shift (bootstrap); default {DEFAULT_NOISE_BIAS}")
     parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     parser.add_argument("--jobs", type=int, help="runs at a time (default: cores / ranks)")

@@ -87,3 +87,15 @@ def test_a_case_is_diagnosed_with_the_footing_asked_for(tmp_path, monkeypatch, f
     coverage.diagnose_case(tmp_path / "case", None, None, 7, 0.01, 3, None,
                            noise_bias=footing)
     assert len(calls) == 3
+
+
+@pytest.mark.parametrize("option", ["--null-offset", "--case-offset"])
+def test_a_negative_offset_is_refused_before_anything_runs(tmp_path, option, monkeypatch,
+                                                           capsys):
+    monkeypatch.setattr(coverage, "run", lambda *args: pytest.fail("nothing may run"))
+    monkeypatch.setattr("sys.argv", [str(PATH), "--out", str(tmp_path / "out"), option, "-1"])
+    with pytest.raises(SystemExit) as stop:
+        coverage.main()
+    assert stop.value.code == 2
+    assert f"{option} must be 0 or more, not -1" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()               # bad input leaves nothing behind
