@@ -10,7 +10,8 @@ extension, simulated features f_k(u). The misfit is
 with m_j a floor for the simulation's own discretisation scatter (MODEL_FLOOR). An
 extension is fitted by minimising sum_k chi2_k(u) over its coordinate u (the logarithm of a
 positive scale parameter, or the parameter itself), by parabolic steps through the three
-best evaluations. Its held-out misfit comes from leave-one-out fits: each test predicted at
+best evaluations; the estimate is the minimum of chi2 with every feature a quadratic in u
+through the best evaluation and its neighbours (fitted_coordinate). Its held-out misfit comes from leave-one-out fits: each test predicted at
 the u fitted to the others, with its features interpolated between evaluations.
 """
 
@@ -159,6 +160,63 @@ def best_coordinate(us: np.ndarray, total: np.ndarray) -> tuple[float, float | N
         if vertex is not None and us[best - 1] <= vertex[0] <= us[best + 1]:
             return vertex[0], vertex[2]
     return float(us[best]), None
+
+
+def feature_quadratic_minimum(us, features, measured, sigma, u_best: float
+                              ) -> tuple[float, float] | None:
+    """Minimum of the misfit modelled feature by feature: each simulated feature (per test)
+    a quadratic in u through the three evaluations nearest u_best (`features` [evaluation,
+    test, feature] at `us`), so chi2(u) = sum w (q(u) - y)^2 is a quartic, minimised exactly
+    over the span of those three. Why: chi2 itself is not quadratic over evaluations 10-20%
+    apart in u, so the vertex of a parabola through its values errs by several sigma, while
+    each feature is close to quadratic there (doc/peri_shpb_diagnose.rst, the coverage
+    benchmark). A feature not finite in one of the three (a lost feature) is left out: it
+    adds the same to chi2 at every u. Returns (u*, half the model's chi2'' at u*, the
+    curvature `a` of best_coordinate), or None without three distinct points or when the
+    model's minimum has no positive curvature."""
+    us = np.asarray(us, dtype=float)
+    feats = np.asarray(features, dtype=float)
+    nearest = np.argsort(np.abs(us - u_best))[:3]
+    x = us[nearest] - u_best
+    if len(nearest) < 3 or len(set(np.round(x, 12))) < 3:
+        return None
+    measured, sigma = np.asarray(measured, dtype=float), np.asarray(sigma, dtype=float)
+    y = feats[nearest].reshape(3, -1)
+    known = (np.all(np.isfinite(y), axis=0) & np.isfinite(measured.ravel())
+             & np.isfinite(sigma.ravel()) & (sigma.ravel() > 0))
+    if not np.any(known):
+        return None
+    # q(x) = c2 x^2 + c1 x + c0 through the three points, every feature at once
+    c2, c1, c0 = np.linalg.solve(np.vander(x, 3), y[:, known])
+    d = c0 - measured.ravel()[known]
+    w = 1.0 / sigma.ravel()[known] ** 2
+    quartic = np.array([np.sum(w * c2 * c2), np.sum(w * 2 * c2 * c1),
+                        np.sum(w * (c1 * c1 + 2 * c2 * d)), np.sum(w * 2 * c1 * d),
+                        np.sum(w * d * d)])
+    lo, hi = float(x.min()), float(x.max())
+    roots = np.roots(np.polyder(quartic))
+    inside = [r.real for r in roots if abs(r.imag) < 1e-9 * max(1.0, abs(r))
+              and lo <= r.real <= hi]
+    candidates = np.array([lo, hi, *inside])
+    x_min = float(candidates[np.argmin(np.polyval(quartic, candidates))])
+    a = 0.5 * float(np.polyval(np.polyder(quartic, 2), x_min))
+    if not a > 0:
+        return None
+    return u_best + x_min, a
+
+
+def fitted_coordinate(us, features, measured, sigma, total) -> tuple[float, float | None]:
+    """The fit's coordinate and the misfit's curvature there (None when not bracketed):
+    when best_coordinate brackets the best evaluation, the feature-by-feature quadratic's
+    minimum (feature_quadratic_minimum) around it; otherwise, or when that model has no
+    minimum, best_coordinate's answer."""
+    u_vertex, curvature = best_coordinate(us, total)
+    if curvature is None:
+        return u_vertex, None
+    us = np.asarray(us, dtype=float)
+    u_best = float(us[int(np.argmin(np.asarray(total, dtype=float)))])
+    model = feature_quadratic_minimum(us, features, measured, sigma, u_best)
+    return model if model is not None else (u_vertex, curvature)
 
 
 def feature_slope(us, features, u0: float) -> np.ndarray:
@@ -316,10 +374,11 @@ def fit_extension(name: str, coordinate, features, measured, sigma, chi2_baselin
     [evaluation]; measured and sigma [test, feature]; the baseline's misfit per test."""
     u = np.asarray(coordinate, dtype=float)
     feats = np.asarray(features, dtype=float)
+    measured, sigma = np.asarray(measured, dtype=float), np.asarray(sigma, dtype=float)
     ntests = feats.shape[1]
     chi2 = np.array([[misfit(feats[e, k], measured[k], sigma[k]) for k in range(ntests)]
                      for e in range(len(u))])
-    u_fit, curvature = best_coordinate(u, chi2.sum(axis=1))
+    u_fit, curvature = fitted_coordinate(u, feats, measured, sigma, chi2.sum(axis=1))
     chi2_fit = float(sum(misfit(interpolate_features(u, feats[:, k], u_fit), measured[k],
                                 sigma[k]) for k in range(ntests)))
     # every evaluation is a real run: never report a fit worse than the best of them
@@ -328,7 +387,8 @@ def fit_extension(name: str, coordinate, features, measured, sigma, chi2_baselin
     for k in range(ntests):
         others = [j for j in range(ntests) if j != k]
         if others:
-            u_k, _ = best_coordinate(u, chi2[:, others].sum(axis=1))
+            u_k, _ = fitted_coordinate(u, feats[:, others], measured[others], sigma[others],
+                                       chi2[:, others].sum(axis=1))
         else:
             u_k = u_fit
         heldout_u.append(u_k)

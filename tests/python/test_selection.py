@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from peri_shpb.selection import (SIGNIFICANT_DELTA_CHI2, best_coordinate, fit_extension,
+from peri_shpb.selection import (SIGNIFICANT_DELTA_CHI2, best_coordinate,
+                                 feature_quadratic_minimum, fit_extension, fitted_coordinate,
                                  interpolate_features, minimise, misfit, parabola_vertex,
                                  relative_scatter_about_line, select_cause)
 
@@ -92,6 +93,68 @@ def test_best_coordinate_and_interpolation():
     assert best_coordinate(us, us)[0] == 1.0          # not bracketed: the best evaluation
     values = interpolate_features(us, np.array([[30.0], [10.0], [20.0]]), 1.5)
     assert values == pytest.approx([15.0])
+
+
+def exponential_features(truth, us, rates, sigma=0.01):
+    """Features exp(rate u) [evaluation, test, feature], measured at `truth`, and the
+    total misfit of each evaluation."""
+    rates = np.asarray(rates, dtype=float)
+    measured = np.exp(rates * truth)
+    sigma = np.full_like(measured, sigma)
+    features = np.array([np.exp(rates * u) for u in us])
+    total = np.array([sum(misfit(f[k], measured[k], sigma[k]) for k in range(len(f)))
+                      for f in features])
+    return features, measured, sigma, total
+
+
+def test_the_feature_quadratic_finds_the_minimum_the_misfit_parabola_misses():
+    # features curved in u, evaluations 0.2-0.25 apart (as a search's are): chi2 is far
+    # from a parabola over them, each feature is close to one
+    truth, us = 0.7, np.array([0.4, 0.6, 0.85, 1.1])
+    rates = [[3.0, -2.0, 1.0], [2.5, 1.5, -3.0]]
+    features, measured, sigma, total = exponential_features(truth, us, rates)
+    vertex, _ = best_coordinate(us, total)
+    u_fit, curvature = feature_quadratic_minimum(us, features, measured, sigma, 0.6)
+    assert abs(vertex - truth) > 0.05                    # the parabola's vertex: 0.636
+    assert u_fit == pytest.approx(truth, abs=0.01)
+    # near its minimum chi2 = a (u - truth)^2 with a = sum (rate exp(rate truth) / sigma)^2
+    exact = float(np.sum((np.asarray(rates) * measured / sigma) ** 2))
+    assert curvature == pytest.approx(exact, rel=0.1)
+    assert fitted_coordinate(us, features, measured, sigma, total) == (u_fit, curvature)
+    fit = fit_extension("x", us, features, measured, sigma, total * 0 + 1e6, dof=4)
+    assert fit.u_fit == u_fit and fit.curvature == curvature
+    assert fit.heldout_u == pytest.approx([truth, truth], abs=0.01)
+
+
+def test_quadratic_features_give_the_exact_minimum_and_curvature():
+    # features exactly quadratic in u: the model is exact, so is its minimum
+    us = np.array([-1.0, 0.0, 0.5, 2.0])
+    c = np.array([[0.5, -1.0], [2.0, 0.3]])
+    features = np.array([c * (u * u + u) for u in us])
+    truth = 0.25
+    measured = c * (truth * truth + truth)
+    sigma = np.full_like(measured, 0.1)
+    u_fit, a = feature_quadratic_minimum(us, features, measured, sigma, 0.0)
+    assert u_fit == pytest.approx(truth, abs=1e-9)
+    # chi2 = sum (c / sigma)^2 (u^2 + u - truth^2 - truth)^2; half its second derivative at
+    # the truth is sum (c / sigma)^2 (2 truth + 1)^2
+    assert a == pytest.approx(np.sum((c / sigma) ** 2) * (2 * truth + 1) ** 2, rel=1e-9)
+
+
+def test_the_feature_quadratic_leaves_out_lost_features_and_refuses_too_few_points():
+    truth, us = 0.7, np.array([0.4, 0.6, 0.85, 1.1])
+    features, measured, sigma, total = exponential_features(truth, us, [[3.0, -2.0, 1.0]])
+    whole = feature_quadratic_minimum(us, features, measured, sigma, 0.6)
+    lost = features.copy()
+    lost[1, 0, 2] = np.nan                   # one run lost a third feature
+    partial = feature_quadratic_minimum(us, lost, measured, sigma, 0.6)
+    assert partial[0] == pytest.approx(truth, abs=0.01) and partial[1] < whole[1]
+    assert feature_quadratic_minimum(us[:2], features[:2], measured, sigma, 0.6) is None
+    # an unbracketed best (the misfit still falling at the end): best_coordinate's answer,
+    # the best evaluation with no curvature
+    far = us + 1.0
+    features, measured, sigma, total = exponential_features(truth, far, [[3.0, -2.0, 1.0]])
+    assert fitted_coordinate(far, features, measured, sigma, total) == (1.4, None)
 
 
 def test_summary_noise_is_the_scatter_about_a_line():
