@@ -18,7 +18,7 @@ Usage:
                                [--max-evaluations N] [--resolution R] [--modes LIST]
   (the whole Table 2, all five effects: about 35 + 42 minutes on 2 cores for fast and
   thorough; the quick form --rates 13.48,53.61 --effects rate_gc_linear
-  --max-evaluations 3: a few minutes)
+  --max-evaluations 3: 12 minutes, under 2 with --resolution 0.7e-3 as CI runs it)
 """
 
 import argparse
