@@ -11,8 +11,9 @@ with m_j a floor for the simulation's own discretisation scatter (MODEL_FLOOR). 
 extension is fitted by minimising sum_k chi2_k(u) over its coordinate u (the logarithm of a
 positive scale parameter, or the parameter itself), by parabolic steps through the three
 best evaluations; the estimate is the minimum of chi2 with every feature a quadratic in u
-through the best evaluation and its neighbours (fitted_coordinate). Its held-out misfit comes from leave-one-out fits: each test predicted at
-the u fitted to the others, with its features interpolated between evaluations.
+through the best evaluation and its neighbours (fitted_coordinate). Its held-out misfit
+comes from leave-one-out fits: each test predicted at the u fitted to the others, with its
+features interpolated between evaluations.
 """
 
 from __future__ import annotations
