@@ -166,8 +166,8 @@ def best_coordinate(us: np.ndarray, total: np.ndarray) -> tuple[float, float | N
 def feature_quadratic_minimum(us, features, measured, sigma, u_best: float
                               ) -> tuple[float, float] | None:
     """Minimum of the misfit modelled feature by feature: each simulated feature (per test)
-    a quadratic in u through the three evaluations nearest u_best (`features` [evaluation,
-    test, feature] at `us`), so chi2(u) = sum w (q(u) - y)^2 is a quartic, minimised exactly
+    a quadratic in u through the evaluation at u_best and its two neighbours (`features`
+    [evaluation, test, feature] at `us`), so chi2(u) = sum w (q(u) - y)^2 is a quartic, minimised exactly
     over the span of those three. Why: chi2 itself is not quadratic over evaluations 10-20%
     apart in u, so the vertex of a parabola through its values errs by several sigma, while
     each feature is close to quadratic there (doc/peri_shpb_diagnose.rst, the coverage
@@ -177,9 +177,15 @@ def feature_quadratic_minimum(us, features, measured, sigma, u_best: float
     model's minimum has no positive curvature."""
     us = np.asarray(us, dtype=float)
     feats = np.asarray(features, dtype=float)
-    nearest = np.argsort(np.abs(us - u_best))[:3]
+    if us.size < 3:
+        return None
+    # its neighbours in u, one on each side (three at the end when it is the first or last):
+    # not the three nearest, which may all lie on one side of it
+    order = np.argsort(us)
+    at = int(np.clip(np.argmin(np.abs(us[order] - u_best)), 1, us.size - 2))
+    nearest = order[at - 1:at + 2]
     x = us[nearest] - u_best
-    if len(nearest) < 3 or len(set(np.round(x, 12))) < 3:
+    if len(set(np.round(x, 12))) < 3:
         return None
     measured, sigma = np.asarray(measured, dtype=float), np.asarray(sigma, dtype=float)
     y = feats[nearest].reshape(3, -1)

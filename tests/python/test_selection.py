@@ -126,6 +126,24 @@ def test_the_feature_quadratic_finds_the_minimum_the_misfit_parabola_misses():
     assert fit.heldout_u == pytest.approx([truth, truth], abs=0.01)
 
 
+def test_the_feature_quadratic_takes_a_neighbour_on_each_side_of_the_best_run():
+    # evaluations 1.2 below and 0.8, 1.2 above the best (a search's halved steps, a tie in
+    # distance): the three nearest could all lie above it and put the minimum on the best
+    # run; its neighbours bracket the truth, 0.2 below it (a case of the coverage benchmark)
+    truth, us = 1.63, np.array([0.63, 1.83, 2.63, 3.03, 3.43])
+    features, measured, sigma, total = exponential_features(truth, us, [[0.8, -0.5, 0.4]],
+                                                            sigma=0.05)
+    assert int(np.argmin(total)) == 1
+    u_fit, _ = feature_quadratic_minimum(us, features, measured, sigma, 1.83)
+    assert u_fit == pytest.approx(truth, abs=0.03)                 # 1.650
+    assert best_coordinate(us, total)[0] < truth - 0.25            # the vertex: 1.347
+    assert feature_quadratic_minimum(us[::-1], features[::-1], measured, sigma,
+                                     1.83)[0] == u_fit
+    # the three above it alone put the minimum on the best run, the end of their span
+    assert feature_quadratic_minimum(us[1:], features[1:], measured, sigma,
+                                     1.83)[0] == pytest.approx(1.83)
+
+
 def test_quadratic_features_give_the_exact_minimum_and_curvature():
     # features exactly quadratic in u: the model is exact, so is its minimum
     us = np.array([-1.0, 0.0, 0.5, 2.0])
