@@ -168,11 +168,11 @@ def feature_quadratic_minimum(us, features, measured, sigma, u_best: float
     """Minimum of the misfit modelled feature by feature: each simulated feature (per test)
     a quadratic in u through the evaluation at u_best and its two neighbours (`features`
     [evaluation, test, feature] at `us`), so chi2(u) = sum w (q(u) - y)^2 is a quartic,
-    minimised exactly over the span of those three. Why: chi2 itself is not quadratic over evaluations 10-20%
-    apart in u, so the vertex of a parabola through its values errs by several sigma, while
-    each feature is close to quadratic there (doc/peri_shpb_diagnose.rst, the coverage
-    benchmark). A feature not finite in one of the three (a lost feature) is left out: it
-    adds the same to chi2 at every u. Returns (u*, half the model's chi2'' at u*, the
+    minimised exactly over the span of those three. Why: chi2 itself is not quadratic over
+    evaluations 10-20% apart in u, so the vertex of a parabola through its values errs by
+    several sigma, while each feature is close to quadratic there (doc/peri_shpb_diagnose.rst,
+    the coverage benchmark). A feature not finite in one of the three (a lost feature) is
+    left out: it adds the same to chi2 at every u. Returns (u*, half the model's chi2'' at u*, the
     curvature `a` of best_coordinate), or None without three distinct points or when the
     model's minimum has no positive curvature."""
     us = np.asarray(us, dtype=float)
