@@ -28,12 +28,20 @@ import numpy as np
 SIGNIFICANT_DELTA_CHI2 = 10.83
 
 
+def feature_weights(measured, sigma) -> tuple[np.ndarray, np.ndarray]:
+    """(which features count: measured, with a finite positive sigma; their weights
+    1 / sigma^2, 0 for the others), of the same shape as `measured`."""
+    measured, sigma = np.asarray(measured, dtype=float), np.asarray(sigma, dtype=float)
+    known = np.isfinite(measured) & np.isfinite(sigma) & (sigma > 0)
+    return known, np.where(known, 1.0 / np.where(known, sigma, 1.0) ** 2, 0.0)
+
+
 def misfit(simulated: np.ndarray, measured: np.ndarray, sigma: np.ndarray) -> float:
     """chi^2 of simulated features against measured ones; a feature the simulation lost
     (NaN where the measurement has a value) counts as 25 (five standard deviations)."""
     simulated, measured, sigma = (np.asarray(a, dtype=float) for a in (simulated, measured,
                                                                          sigma))
-    known = np.isfinite(measured) & np.isfinite(sigma) & (sigma > 0)
+    known, _ = feature_weights(measured, sigma)
     terms = ((simulated - measured) / np.where(known, sigma, 1.0)) ** 2
     terms = np.where(np.isfinite(terms), terms, 25.0)
     return float(np.sum(terms[known]))
@@ -187,16 +195,15 @@ def feature_quadratic_minimum(us, features, measured, sigma, u_best: float
     x = us[nearest] - u_best
     if len(set(np.round(x, 12))) < 3:
         return None
-    measured, sigma = np.asarray(measured, dtype=float), np.asarray(sigma, dtype=float)
     y = feats[nearest].reshape(3, -1)
-    known = (np.all(np.isfinite(y), axis=0) & np.isfinite(measured.ravel())
-             & np.isfinite(sigma.ravel()) & (sigma.ravel() > 0))
+    known, w = (a.ravel() for a in feature_weights(measured, sigma))
+    known &= np.all(np.isfinite(y), axis=0)
     if not np.any(known):
         return None
     # q(x) = c2 x^2 + c1 x + c0 through the three points, every feature at once
     c2, c1, c0 = np.linalg.solve(np.vander(x, 3), y[:, known])
-    d = c0 - measured.ravel()[known]
-    w = 1.0 / sigma.ravel()[known] ** 2
+    d = c0 - np.asarray(measured, dtype=float).ravel()[known]
+    w = w[known]
     quartic = np.array([np.sum(w * c2 * c2), np.sum(w * 2 * c2 * c1),
                         np.sum(w * (c1 * c1 + 2 * c2 * d)), np.sum(w * 2 * c1 * d),
                         np.sum(w * d * d)])
@@ -250,9 +257,8 @@ def gauss_newton_covariance(slopes: list, measured, sigma, scale: float = 1.0
     features' derivatives in each (`slopes`, each [test, feature]):
     scale * (J^T W J)^-1 with W = 1 / sigma^2 over the measured features. None when the
     derivatives cannot tell the coordinates apart (a singular J^T W J)."""
-    measured, sigma = np.asarray(measured, dtype=float), np.asarray(sigma, dtype=float)
-    known = np.isfinite(measured) & np.isfinite(sigma) & (sigma > 0)
-    w = np.where(known, 1.0 / np.where(known, sigma, 1.0) ** 2, 0.0).ravel()
+    known, w = feature_weights(measured, sigma)
+    w = w.ravel()
     j = np.stack([np.where(known, s, 0.0).ravel() for s in slopes])   # [coordinate, feature]
     fisher = (j * w) @ j.T
     if not np.all(np.isfinite(fisher)) or np.linalg.cond(fisher) > 1e12:
@@ -279,9 +285,9 @@ class FirstOrderRefit:
     def shift(self, features) -> float:
         """The held coordinate's best shift for these features [test, feature]."""
         f = np.asarray(features, dtype=float)
-        known = np.isfinite(self.measured) & np.isfinite(self.sigma) & (self.sigma > 0) & \
-            np.isfinite(f)
-        w = np.where(known, 1.0 / np.where(known, self.sigma, 1.0) ** 2, 0.0)
+        known, w = feature_weights(self.measured, self.sigma)
+        known &= np.isfinite(f)
+        w = np.where(known, w, 0.0)
         j = self.slope
         denominator = float(np.sum(w * j * j))
         if denominator <= 0:
