@@ -39,6 +39,34 @@ def add_lab_noise(test, noise: float, seed: int):
                                path=None, **noisy)
 
 
+# a rate_gc law's rate and the strain rate its run then measures agree within this fraction;
+# at most this many runs to get there
+LAW_RATE_TOLERANCE = 0.002
+LAW_RATE_PASSES = 6
+
+
+def law_rate_fixed_point(measure, start: float, tolerance: float = LAW_RATE_TOLERANCE,
+                         passes: int = LAW_RATE_PASSES):
+    """The rate L at which a run, its rate_gc law evaluated at L, measures L itself:
+    `measure(L)` runs and returns (result, measured rate). The first step takes the measured
+    rate; then secant steps on g(L) = measured(L) - L (plain substitution contracts by only
+    about 0.4 a pass: three passes from 30 1/s left 2.2% between 46.91 and 47.94). Returns
+    (the last run's result, the law rate it ran at, the rate it measured, runs made)."""
+    law, history = start, []
+    for made in range(1, passes + 1):
+        result, measured = measure(law)
+        if abs(measured / law - 1) < tolerance or made == passes:
+            return result, law, measured, made
+        history.append((law, measured - law))
+        (l0, g0), (l1, g1) = history[-2:] if len(history) >= 2 else (history[-1],) * 2
+        if g1 != g0:
+            # the secant, kept within twice the substitution's step
+            law = float(np.clip(l1 - g1 * (l1 - l0) / (g1 - g0), l1 - 2 * abs(g1),
+                                l1 + 2 * abs(g1)))
+        else:
+            law = measured
+
+
 def plant(destination: Path, rate: float, effects: dict, noise: float = 0.01, seed: int = 0,
           resolution: str = "quick", amplitude: float | None = None,
           duration: float = 100e-6, tmax: float = 80e-6, nranks: int = 1,
@@ -53,17 +81,19 @@ def plant(destination: Path, rate: float, effects: dict, noise: float = 0.01, se
     try:
         if amplitude is not None:
             # a rate_gc law is evaluated at the deck's rate: make it the strain rate the
-            # gauge then measures, as diagnose will read it (two passes are within 1%)
-            law_rate = rate
-            for attempt in range(3):
+            # gauge then measures, as diagnose (and a lab) will read it
+            passes = iter(range(LAW_RATE_PASSES))
+
+            def measure(law_rate):
                 result = run_once(amplitude, resolution, law_rate,
-                                  work / f"run{attempt}", nranks, duration, tmax, material, True,
-                                  effects)
-                measured = result.summary["strain_rate_per_s"]
-                if not any(n.startswith("rate_gc") for n in effects) or \
-                        abs(measured / law_rate - 1) < 0.01:
-                    break
-                law_rate = measured
+                                  work / f"run{next(passes)}", nranks, duration, tmax,
+                                  material, True, effects)
+                return result, result.summary["strain_rate_per_s"]
+
+            if any(n.startswith("rate_gc") for n in effects):
+                result, _, _, _ = law_rate_fixed_point(measure, rate)
+            else:
+                result, _ = measure(rate)
             run_dir = result.directory
         else:
             simulate(rate, work / "run", resolution=resolution, nranks=nranks,
