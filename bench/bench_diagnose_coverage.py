@@ -16,7 +16,7 @@ false-positive rate, once there are enough). Writes DIR/coverage.json; runs are 
 DIR/case-<k>/ and reused when the bench is run again with the same --out.
 
 Usage: bench/bench_diagnose_coverage.py --out DIR [--cases 12] [--nulls 10] [--null-offset K]
-       [--case-offset K] [--seed 0] [--effects LIST] [--candidates LIST]
+       [--case-offset K] [--seed 0] [--effects LIST] [--only LIST] [--candidates LIST]
        [--max-evaluations N] [--noise F] [--resolution R] [--noise-bias simulated|bootstrap]
 """
 
@@ -160,10 +160,15 @@ def main() -> int:
     parser.add_argument("--effects", type=lambda s: [x for x in s.split(",") if x],
                         default=list(EFFECTS), metavar="LIST",
                         help="effects the cases cycle through (default: the registry's)")
+    parser.add_argument("--only", type=lambda s: [x for x in s.split(",") if x],
+                        metavar="LIST", help="diagnose only the planted cases of these "
+                        "effects, with the labels and seeds they have in the full cycle "
+                        "(to re-run them after a change that touches only them)")
     parser.add_argument("--noise", type=float, default=0.01)
     add_diagnosis_options(parser)
     args = parser.parse_args()
-    unknown = [n for n in args.effects + (args.candidates or []) if n not in EFFECTS]
+    unknown = [n for n in args.effects + (args.candidates or []) + (args.only or [])
+               if n not in EFFECTS]
     if unknown:
         parser.error(f"unknown effect(s) {', '.join(unknown)}: use {', '.join(EFFECTS)}")
     for option in ("null_offset", "case_offset"):
@@ -173,9 +178,12 @@ def main() -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     todo = cases(args.cases, args.nulls, args.seed, args.effects, args.null_offset,
                  args.case_offset)
+    if args.only:
+        todo = [case for case in todo if case[1] is None or case[1] in args.only]
     rows, nulls = [], []
     start = time.time()
-    print(f"{args.cases} planted cases and {args.nulls} null sets, 2 tests each, "
+    planted = sum(case[1] is not None for case in todo)
+    print(f"{planted} planted cases and {args.nulls} null sets, 2 tests each, "
           f"{100 * args.noise:g}% gauge noise, resolution {args.resolution}, noise bias "
           f"{args.noise_bias}", flush=True)
     made = 0              # cases diagnosed in this call: the pace leaves out reused ones

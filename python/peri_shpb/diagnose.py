@@ -857,9 +857,13 @@ def search(candidate: Search, tests: list, baseline: np.ndarray, measured, sigma
 # --------------------------------------------------------------------------- causes
 
 # a joint fit of two causes turns between them (each searched with the other held) until a
-# turn moves its parameter by less than this in its coordinate, at most JOINT_TURNS turns
+# turn moves its parameter by less than this in its coordinate, at most JOINT_TURNS turns;
+# never fewer than JOINT_MIN_TURNS, so that each cause is searched at the other's joint value
+# (the second stage fitted the second beside the first's first-order re-fit only: in CI's
+# pair a+d one turn left d 2.9 sigma low, never searched again at the joint a)
 JOINT_TOLERANCE = 0.02
 JOINT_TURNS = 3
+JOINT_MIN_TURNS = 2
 
 
 @dataclass
@@ -917,8 +921,9 @@ def further_causes(cause: str, names: list, first: Stage, run_stage, say, measur
     significance rule of the first stage picks one or none. Then the two are fitted jointly
     by turns with real runs, each searched with the other held at its latest value, from its
     latest value with half the registry's step, until a turn moves its parameter by less
-    than JOINT_TOLERANCE (the other was fitted at that value already) or `turns` turns are
-    made. The first turn starts the first cause where the first-order re-fit put it.
+    than JOINT_TOLERANCE (the other was fitted at that value already) once each has had a
+    turn (JOINT_MIN_TURNS), or `turns` turns are made. The first turn starts the first cause
+    where the first-order re-fit put it.
     `base`: the effects of the baseline model (known properties of the set-up), held in
     every run."""
     base = dict(base or {})
@@ -959,8 +964,8 @@ def further_causes(cause: str, names: list, first: Stage, run_stage, say, measur
         further.turns.append(stage)
         moved = abs(stage.fits[name].best_u - candidate.to_u(values[name]))
         values[name] = evaluated_value(stage, name)
-        if moved < JOINT_TOLERANCE:
-            further.stopped = (f"converged after {turn + 1} turn(s): {name} moved by "
+        if moved < JOINT_TOLERANCE and turn + 1 >= min(JOINT_MIN_TURNS, turns):
+            further.stopped = (f"converged after {turn + 1} turns: {name} moved by "
                                f"{moved:.3g} < {JOINT_TOLERANCE} in its coordinate")
             break
     else:

@@ -15,7 +15,8 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
 import peri_shpb.diagnose as diagnose_module  # noqa: E402
 from peri_shpb.data import write_summary  # noqa: E402
-from peri_shpb.diagnose import JOINT_TURNS, diagnose, further_causes  # noqa: E402
+from peri_shpb.diagnose import (JOINT_MIN_TURNS, JOINT_TURNS, diagnose,  # noqa: E402
+                                 further_causes)
 from peri_shpb.effects import BASELINE_GC, EFFECTS  # noqa: E402
 
 RATES = np.array([13.48, 17.91, 24.47, 29.96, 30.45, 35.17, 45.17, 53.61])
@@ -98,7 +99,10 @@ def test_two_planted_effects_are_both_named_and_fitted_jointly(tmp_path, fake):
     assert report["error_after"]["peak_stress_MPa"]["rms_percent"] <= \
         report["evidence"]["extensions"]["rate_gc_linear"]["error_after"][
             "peak_stress_MPa"]["rms_percent"]
-    assert 1 <= len(report["joint"]["turns"]) <= JOINT_TURNS
+    # each cause is searched at least once with the other held at its joint value
+    turns = report["joint"]["turns"]
+    assert JOINT_MIN_TURNS <= len(turns) <= JOINT_TURNS
+    assert {t["effect"] for t in turns[:2]} == set(truth), turns
     # every evaluation of a later stage holds the first cause beside the searched effect
     evaluated = fake[0].evaluated
     later = [e for e in evaluated if len(e) == 2]
@@ -106,6 +110,22 @@ def test_two_planted_effects_are_both_named_and_fitted_jointly(tmp_path, fake):
     saved = json.loads((tmp_path / "out" / "report.json").read_text())
     assert saved["causes"] == report["causes"]
     assert "Second cause" in (tmp_path / "out" / "report.md").read_text()
+
+
+def test_the_joint_fit_searches_each_cause_at_the_others_joint_value(tmp_path, fake,
+                                                                    monkeypatch):
+    """A first turn that hardly moves the first cause does not end the joint fit: the second
+    was fitted beside the first's first-order re-fit only, so it gets its own turn at the
+    first's joint value (with any tolerance, as here one no turn can miss)."""
+    monkeypatch.setattr(diagnose_module, "JOINT_TOLERANCE", 1e9)
+    truth = {"rate_gc_linear": 30.0, "specimen_modulus": 350.0}
+    report = diagnose(table(tmp_path, truth), tmp_path / "out", quiet=True, max_evaluations=8)
+    turns = report["joint"]["turns"]
+    assert [t["effect"] for t in turns] == ["rate_gc_linear", "specimen_modulus"]
+    # held at turn 1's best run, which the joint value is read beside
+    assert turns[1]["held"] == {"rate_gc_linear": pytest.approx(
+        report["joint_parameters"]["rate_gc_linear"], rel=0.05)}
+    assert report["joint"]["stopped"].startswith("converged after 2 turns")
 
 
 def test_the_joint_fit_quotes_the_correlation_of_its_two_causes(tmp_path, fake):
