@@ -12,7 +12,6 @@ Usage: bench/bench_compat.py [--np N] [--repeat K] [--baseline BUILD]
 import argparse
 import os
 import platform
-import re
 import sys
 import tempfile
 from pathlib import Path

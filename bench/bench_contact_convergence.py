@@ -13,7 +13,6 @@ On 2 cores: m = 3, 4, 5 at a 1.2 mm horizon take about 15 s, 1.5 min and 6 min.
 
 import argparse
 import json
-import math
 import tempfile
 from pathlib import Path
 

@@ -150,7 +150,7 @@ def iso_fit(body, alpha=1e-3, fmin=0.05, sweeps=2000, tol=1e-10, momentum=True, 
         + 2 * alpha * a**2 / C_NORM2
     step = 1.0 / rowsum
     f = np.ones(body.nb) if f0 is None else f0.copy()
-    y, f_old, tk = f.copy(), f.copy(), 1.0
+    y, tk = f.copy(), 1.0
     hist = []
     for s in range(sweeps):
         R = body.point_tensors(y) - C_ISO

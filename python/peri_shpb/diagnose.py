@@ -22,6 +22,7 @@ reused when the command is run again on the same DATA.
 from __future__ import annotations
 
 import dataclasses
+import importlib.util
 import json
 import math
 import os
@@ -379,11 +380,9 @@ class Simulator:
         self.jobs = jobs
         self.surfaces = None
         if surrogate:
-            try:
-                import sklearn  # noqa: F401
-            except ImportError:
+            if importlib.util.find_spec("sklearn") is None:
                 raise PeriShpbError("--surrogate needs scikit-learn: apt-get install "
-                                    "python3-sklearn (tools/setup.sh installs it)") from None
+                                    "python3-sklearn (tools/setup.sh installs it)")
             from .surrogate import FamilySurfaces
             # simulate()'s first guess: about 5 MPa of pulse per 1/s of strain rate
             self.surfaces = FamilySurfaces(lambda rate: 5e6 * rate)

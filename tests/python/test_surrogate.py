@@ -218,3 +218,15 @@ def test_a_row_whose_run_adds_nothing_is_read_as_it_is_not_run_again(tmp_path):
         assert np.all(std <= STD_TARGET)
     finally:
         sim.pool.shutdown()
+
+
+def test_surrogate_without_scikit_learn_says_how_to_install_it(tmp_path, monkeypatch):
+    import importlib.util
+
+    from peri_shpb.errors import PeriShpbError
+    find_spec = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "sklearn" else find_spec(name, *a))
+    with pytest.raises(PeriShpbError, match="--surrogate needs scikit-learn: apt-get install "
+                                            "python3-sklearn"):
+        Simulator(tmp_path, "quick", 1, 1, True, surrogate=True)
