@@ -5,8 +5,6 @@ script on a coarse grid and checks what it printed against the figures measured 
 import json
 import sys
 
-import pytest
-
 from lmprun import ROOT
 
 sys.path.insert(0, str(ROOT / "bench"))

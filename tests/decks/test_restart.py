@@ -20,7 +20,7 @@ MODES = {
     "local": ("peri/pmb/rate rate local 2e-8",
               f"* * youngs {YOUNGS} horizon ${{delta}} gc power 43.80 1000.0 0.5"),
     "variable": ("peri/pmb/rate rate v_rate",
-                 f"* * material ${{root}}/potentials/ZrB2-SiC.peri ZrB2-SiC horizon ${{delta}}"),
+                 "* * material ${root}/potentials/ZrB2-SiC.peri ZrB2-SiC horizon ${delta}"),
     # partial-volume weights and surface-correction factors are restored, not rebuilt
     "local-gauss-corr": ("peri/pmb/rate rate local 2e-8",
                          f"* * youngs {YOUNGS} horizon ${{delta}} gc power 43.80 1000.0 0.5",

@@ -184,7 +184,7 @@ def test_bar_definition_order_does_not_matter(tmp_path):
     outermost atoms, and the runs agree."""
     common = dict(gc="constant 1e12", nsteps=600)
     run_ok(bar_deck(incident="pulse halfsine 100e6 20e-6", **common), tmp_path / "usual")
-    swapped = SPECIMEN.format(gc="constant 1e12") + f"""
+    swapped = SPECIMEN.format(gc="constant 1e12") + """
 fix             tra all shpb/bar transmitted y output tra.csv
 fix             inc all shpb/bar incident y pulse halfsine 100e6 20e-6 output inc.csv
 thermo_style    custom step time f_inc[2] f_tra[2] f_inc[7] f_tra[7]
@@ -243,8 +243,8 @@ def test_dispersion_follows_pochhammer_chree(tmp_path):
     assert np.allclose(first_mode(E_BAR, RHO_BAR, 0.3, D_BAR / 2, small) / C0, rayleigh, atol=2e-6)
 
     amp, dur = 60e6, 10e-6
-    res = run_ok(bar_deck(incident=f"pulse halfsine {amp} {dur} face -0.010 dispersion yes",
-                          nsteps=int(0.5 * dur / DT)), tmp_path)
+    run_ok(bar_deck(incident=f"pulse halfsine {amp} {dur} face -0.010 dispersion yes",
+           nsteps=int(0.5 * dur / DT)), tmp_path)
     g = read_gauges(tmp_path / "inc.csv")
     t, toward = g["time_s"], g["gauge1_toward_specimen"]
     dt_bar = t[1] - t[0]
