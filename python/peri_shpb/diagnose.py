@@ -964,8 +964,9 @@ def further_causes(cause: str, names: list, first: Stage, run_stage, say, measur
         moved = abs(stage.fits[name].best_u - candidate.to_u(values[name]))
         values[name] = evaluated_value(stage, name)
         if moved < JOINT_TOLERANCE and turn + 1 >= min(JOINT_MIN_TURNS, turns):
-            further.stopped = (f"converged after {turn + 1} turns: {name} moved by "
-                               f"{moved:.3g} < {JOINT_TOLERANCE} in its coordinate")
+            further.stopped = (f"converged after {turn + 1} turn{'s' if turn else ''}: "
+                               f"{name} moved by {moved:.3g} < {JOINT_TOLERANCE} in its "
+                               "coordinate")
             break
     else:
         further.stopped = f"{turns} turns, the last still moving"
