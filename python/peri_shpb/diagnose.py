@@ -1133,8 +1133,11 @@ def diagnose(data: Path, out: Path, resolution: str = "quick", nranks: int = 1,
 
     def say(text):
         if not quiet:
-            runs = (f", {simulator.made} runs ({simulator.lammps_runs} LAMMPS runs), "
-                    f"{simulator.reused} reused" if simulator else "")
+            # a waveform test's evaluation is one LAMMPS run; a summary row's tunes several
+            tuning = f" ({simulator.lammps_runs} LAMMPS runs)" \
+                if simulator and simulator.lammps_runs else ""
+            runs = (f", {simulator.made} runs{tuning}, {simulator.reused} reused"
+                    if simulator else "")
             print(f"[{time.time() - t0:6.0f} s{runs}] {text}", flush=True)
 
     # each test is read, measured and let go in turn: one record in memory at a time
