@@ -48,7 +48,7 @@ from .selection import (SIGNIFICANT_DELTA_CHI2, SUMMARY_NOISE, SUMMARY_NOISE_HOW
                         gauss_newton_covariance, minimise, misfit, out_of_reach,
                         select_cause)
 from .simulate import (BASELINE_GC, BASELINE_MATERIAL, DEFAULT_CONTACT, EFFECTS,
-                       RESOLUTION_HORIZON, default_tmax, discretisation_tag,
+                       RESOLUTION_HORIZON, SUMMARY_PULSE_S, default_tmax, discretisation_tag,
                        discretisation_variables, resolve_horizon, run_once, simulate,
                        simulate_measured, spacing)
 
@@ -399,7 +399,7 @@ class Simulator:
     def directory(self, test: MeasuredTest, effects: dict) -> Path:
         tag = "baseline" if not effects else "_".join(f"{n}-{v:.6g}"
                                                        for n, v in sorted(effects.items()))
-        return self.root / test.name / tag
+        return self.root / row_directory(test) / tag
 
     def remember_pulse(self, test: MeasuredTest, effects: dict, where: Path):
         """remember() what a finished evaluation of a summary row left in summary.json."""
@@ -545,7 +545,7 @@ class Simulator:
         try:
             simulate(test.rate, where, resolution=self.resolution, nranks=self.nranks,
                      material=BASELINE_MATERIAL, effects=effects, amplitude=amplitude,
-                     tolerance=rate_match.RATE_TOLERANCE if self.thorough else
+                     duration=SUMMARY_PULSE_S, tolerance=rate_match.RATE_TOLERANCE if self.thorough else
                      rate_match.RATE_ACCEPT, accept=None if self.thorough else accept,
                      max_runs=5, quiet=True, **self.discretisation)
         except PeriShpbError:
@@ -579,7 +579,7 @@ class Simulator:
     # ------------------------------------------------------------ summary rows by surrogate
 
     def surrogate_root(self) -> Path:
-        return self.root / "surrogate"
+        return self.root / f"surrogate-{SUMMARY_PULSE_TAG}"
 
     def load_surrogate_runs(self):
         """The surrogate's runs of an earlier diagnose in the same DIR, as its points."""
@@ -614,7 +614,7 @@ class Simulator:
             return False
         if where.exists():
             shutil.rmtree(where)           # an unfinished run
-        duration = 100e-6
+        duration = SUMMARY_PULSE_S
         result = run_once(amplitude, self.resolution, test.rate, where, self.nranks, duration,
                           default_tmax(duration, test.rate), BASELINE_MATERIAL, True,
                           deck_effects, **self.discretisation)
@@ -699,6 +699,17 @@ class Simulator:
         futures = [self.pool.submit(self.one, t, effects) if k != first else leader
                    for k, t in enumerate(tests)]
         return np.array([f.result() for f in futures], dtype=object)
+
+
+# a summary row's runs (tuned or the surrogate's) are driven by a half-sine of
+# SUMMARY_PULSE_S and kept apart by it: runs of another pulse are other runs
+SUMMARY_PULSE_TAG = f"pulse{SUMMARY_PULSE_S * 1e6:g}us"
+
+
+def row_directory(test) -> str:
+    """A test's folder of runs: a waveform test's by its name (its runs use its measured
+    pulse), a summary row's by its name and the summary pulse."""
+    return test.name if test.kind == "waveforms" else f"{test.name}-{SUMMARY_PULSE_TAG}"
 
 
 # a summary row's surrogate makes at most this many runs per row for one evaluation (a run

@@ -315,6 +315,14 @@ def next_pulse(points: list[tuple[float, float]], target: float) -> float:
     return amplitude * min(max(factor, 1 / STEP_LIMIT), STEP_LIMIT)
 
 
+# the half-sine of a summary row (a table of peaks and rates, no measured pulse), in the
+# study and in diagnose alike: long enough that the disc splits while the pulse still rises
+# at every rate of Table 2. A 100 us pulse peaks before a tough disc at 13.48 1/s splits
+# (G_c 980 J/m^2: peak 67 us after arrival, on the falling half), and its peak is then the
+# pulse's, not the disc's: 17-26% below a 200 us pulse's at the same G_c and strain rate.
+SUMMARY_PULSE_S = 200e-6
+
+
 def default_tmax(duration: float, rate: float) -> float:
     """The specimen time a run at `rate` simulates unless told: failure comes at roughly a
     strain of 5e-4 in the disc, so allow for it and the rise, within the pulse."""

@@ -43,9 +43,9 @@ from .lammps import run_deck
 from .reduce import summary_dict
 from .resources import examples_dir
 from .simulate import (BASELINE_GC, DEFAULT_CONTACT, DEFAULT_HORIZON_M,  # noqa: F401
-                       PAPER_HORIZON_M, RESOLUTION_HORIZON, discretisation_tag,
-                       discretisation_variables, horizon_of, log_counts, next_pulse, reduce_run,
-                       resolve_horizon, spacing)
+                       PAPER_HORIZON_M, RESOLUTION_HORIZON, SUMMARY_PULSE_S,
+                       discretisation_tag, discretisation_variables, horizon_of, log_counts,
+                       next_pulse, reduce_run, resolve_horizon, spacing)
 
 
 def deck_dir() -> Path:
@@ -70,7 +70,7 @@ def __getattr__(name):
 
 
 EQ_4_1 = (27.13, 43.80)              # the paper's fitted law G_dc = a rate + b
-PULSE_DURATION_S = 200e-6            # half-sine; the peak comes on its rising half
+PULSE_DURATION_S = SUMMARY_PULSE_S   # half-sine; the peak comes on its rising half
 PEAK_TOL = 0.01
 RATE_TOL = 0.03                      # the simulated gauge rate scatters by about 2%
 MAX_RUNS = 10                        # inversion runs per test
