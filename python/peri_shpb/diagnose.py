@@ -545,7 +545,8 @@ class Simulator:
         try:
             simulate(test.rate, where, resolution=self.resolution, nranks=self.nranks,
                      material=BASELINE_MATERIAL, effects=effects, amplitude=amplitude,
-                     duration=SUMMARY_PULSE_S, tolerance=rate_match.RATE_TOLERANCE if self.thorough else
+                     duration=SUMMARY_PULSE_S,
+                     tolerance=rate_match.RATE_TOLERANCE if self.thorough else
                      rate_match.RATE_ACCEPT, accept=None if self.thorough else accept,
                      max_runs=5, quiet=True, **self.discretisation)
         except PeriShpbError:
