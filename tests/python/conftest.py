@@ -21,6 +21,16 @@ def make_test_dir(tmp_path):
     return make
 
 
+@pytest.fixture
+def simulator(tmp_path):
+    """diagnose's Simulator on a scratch directory (quick resolution, one rank, one job,
+    quiet), its thread pool shut down afterwards."""
+    from peri_shpb.diagnose import Simulator
+    sim = Simulator(tmp_path, "quick", 1, 1, True)
+    yield sim
+    sim.pool.shutdown()
+
+
 def pytest_terminal_summary(terminalreporter):
     """The generated malformed-input set (test_malformed_inputs.py): how many cases, and
     what became of them."""

@@ -15,13 +15,6 @@ def row(rate=30.0):
     return MeasuredTest("row_30", "summary", rate, one, one * 0.05, one * 0.05)
 
 
-@pytest.fixture
-def simulator(tmp_path):
-    sim = Simulator(tmp_path, "quick", 1, 1, True)
-    yield sim
-    sim.pool.shutdown()
-
-
 def tuned(sim, test, effects, amplitude, rate_reached, tmp_path):
     """What a finished evaluation leaves behind: its summary.json, read by remember_pulse."""
     where = tmp_path / f"run{len(list(tmp_path.iterdir()))}"

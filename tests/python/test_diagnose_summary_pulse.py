@@ -20,13 +20,6 @@ def row(rate=13.48):
     return MeasuredTest("summary_1", "summary", rate, one, one * 0.05, one * 0.05)
 
 
-@pytest.fixture
-def simulator(tmp_path):
-    sim = Simulator(tmp_path, "quick", 1, 1, True)
-    yield sim
-    sim.pool.shutdown()
-
-
 def test_the_study_and_diagnose_drive_a_row_with_one_pulse():
     assert PULSE_DURATION_S == SUMMARY_PULSE_S == 200e-6
 

@@ -84,13 +84,6 @@ def test_points_of_a_summary_json_runs_list():
 # --------------------------------------------------------------- the simulator's memory
 
 
-@pytest.fixture
-def simulator(tmp_path):
-    sim = Simulator(tmp_path, "quick", 1, 1, True)
-    yield sim
-    sim.pool.shutdown()
-
-
 def row(rate=30.0):
     one = np.array([300.0])
     return MeasuredTest("row_30", "summary", rate, one, one * 0.05, one * 0.05)
