@@ -28,15 +28,20 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
+from peri_shpb import rate_match  # noqa: E402
 from peri_shpb.diagnose import GC_FAMILY  # noqa: E402
 from peri_shpb.surrogate import FamilySurfaces  # noqa: E402
 
 
 def surface_of(diagnosis_runs: Path) -> tuple[FamilySurfaces, int]:
-    """The G_c family's surface of every surrogate run under DIR/diagnosis/runs."""
+    """The G_c family's surface of the surrogate runs under DIR/diagnosis/runs, each kept or
+    left out as diagnose's own surface does (rate_match.plausible_rate)."""
     surfaces, count = FamilySurfaces(lambda rate: 5e6 * rate), 0
     for result in sorted(diagnosis_runs.glob(f"*/surrogate*/{GC_FAMILY}/*/result.json")):
         info = json.loads(result.read_text())
+        if not rate_match.plausible_rate(info["strain_rate_per_s"] or math.nan,
+                                         info["target_strain_rate_per_s"]):
+            continue
         surfaces.add(GC_FAMILY, info["z"], info["pulse_amplitude_Pa"],
                      info["strain_rate_per_s"], info["peak_stress_MPa"] or math.nan)
         count += 1

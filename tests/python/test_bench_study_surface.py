@@ -33,7 +33,8 @@ def study_dir(tmp_path: Path, study_offset: float) -> Path:
         reached = rate * (1 + 0.02 * rng.standard_normal())
         write(study / "diagnosis" / "runs" / "quick" / "surrogate-pulse200us" / "gc" / f"r{k}",
               {"z": math.log(gc), "pulse_amplitude_Pa": 5e6 * rate,
-               "strain_rate_per_s": reached, "peak_stress_MPa": peak(reached, gc)})
+               "target_strain_rate_per_s": rate, "strain_rate_per_s": reached,
+               "peak_stress_MPa": peak(reached, gc)})
     for k, (rate, gc) in enumerate([(13.48, 1100.0), (30.45, 2500.0), (53.61, 4200.0)]):
         write(study / "runs" / "quick" / f"{rate:g}" / f"inversion-{k}",
               {"rate": rate, "stage": "inversion", "gc": gc, "strain_rate_per_s": rate,
