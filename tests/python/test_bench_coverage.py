@@ -99,3 +99,14 @@ def test_a_negative_offset_is_refused_before_anything_runs(tmp_path, option, mon
     assert stop.value.code == 2
     assert f"{option} must be 0 or more, not -1" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()               # bad input leaves nothing behind
+
+
+def test_only_an_unknown_effect_is_refused(tmp_path):
+    import subprocess
+    import sys
+    proc = subprocess.run([sys.executable, str(PATH), "--out", str(tmp_path / "cov"),
+                           "--only", "rate_gc_linear,no_such_effect"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "unknown effect(s) no_such_effect" in proc.stderr
+    assert not (tmp_path / "cov").exists()         # refused before anything is made
