@@ -198,6 +198,14 @@ def features_with_noise(record, added: dict, span: float) -> np.ndarray | None:
         return None
 
 
+def feature_floor(values: np.ndarray, incident_peak: float) -> np.ndarray:
+    """The floor of sigma for the simulation's own scatter, per feature of a waveform
+    test (absolute): MODEL_FLOOR of each feature's value, WAVE_FLOOR of the incident peak
+    for the waves."""
+    return np.array([MODEL_FLOOR[k] * abs(v) for k, v in zip(FEATURES, values)]
+                    + [WAVE_FLOOR * incident_peak] * len(WAVE_KEYS))
+
+
 def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP,
                           noise_bias: str = DEFAULT_NOISE_BIAS) -> MeasuredTest:
     """Features of a test and their noise: `copies` copies with noise of each gauge's own
@@ -249,8 +257,7 @@ def measure_waveform_test(test, seed: int, say=None, copies: int = BOOTSTRAP,
         # the simulated side is a (trimmed) mean of `copies` noisy copies: its own scatter
         spread = spread * math.sqrt(1.0 + 1.0 / copies)
     incident_peak = float(np.max(np.abs(reduction.incident_strain)))
-    floor = np.array([MODEL_FLOOR[k] * abs(v) for k, v in zip(FEATURES, values)]
-                     + [WAVE_FLOOR * incident_peak] * len(WAVE_KEYS))
+    floor = feature_floor(values, incident_peak)
     sigma = np.sqrt(np.nan_to_num(spread) ** 2 + floor ** 2)
     # the strain rate the G_c laws are evaluated at: the lab's, else the reduced one
     rate = test.setup.strain_rate_per_s or reduction.strain_rate_per_s

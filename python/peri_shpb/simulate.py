@@ -152,6 +152,21 @@ def discretisation_variables(dx: float, horizon: float | None, contact: str,
     return variables
 
 
+def lattice_variables(origin: tuple[float, float]) -> dict:
+    """brazil.include's lattice_ox and lattice_oy for an origin (x, y) in spacings; the
+    deck's default (0, 0) gives none, so a run at the origin is the run it always was."""
+    try:
+        ox, oy = (float(o) for o in origin)
+    except (TypeError, ValueError):
+        raise PeriShpbError(f"lattice origin {origin!r}: give two numbers (x, y), in "
+                            "spacings") from None
+    for name, o in (("x", ox), ("y", oy)):
+        if not (math.isfinite(o) and 0.0 <= o < 1.0):
+            raise PeriShpbError(f"lattice origin {name} = {o:g}: give it in spacings, "
+                                "0 <= o < 1 (a whole spacing is the same lattice)")
+    return {k: v for k, v in (("lattice_ox", ox), ("lattice_oy", oy)) if v != 0.0}
+
+
 def discretisation_tag(resolution: str, horizon: float | None, contact: str) -> str:
     """The name of a discretisation's run directory: the resolution, then what differs from
     its default (the resolution's own horizon, or DEFAULT_HORIZON_M; contact
@@ -457,14 +472,18 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
                       effects: dict | None = None, quiet: bool = False,
                       tpost: float = 0.0, tmax: float | None = None,
                       tmin: float = 0.0, horizon: float | None | str = RESOLUTION_HORIZON,
-                      contact: str = DEFAULT_CONTACT) -> dict:
+                      contact: str = DEFAULT_CONTACT,
+                      lattice_origin: tuple[float, float] = (0.0, 0.0)) -> dict:
     """One run of a measured test, driven by its own incident wave: OUT gets the simulated
     test in the measured-data format and comparison.json (features of both, waveform
     residuals). The run stops `tpost` after the disc has failed (but not before `tmin`), or
-    `tmax` of specimen time after the pulse reaches it (default: when the pulse is over)."""
+    `tmax` of specimen time after the pulse reaches it (default: when the pulse is over).
+    `lattice_origin` (x, y, in spacings, each in [0, 1)) moves the lattice against the
+    disc: a replicate of the same test that differs only in an arbitrary choice."""
     dx = spacing(resolution)
     horizon = resolve_horizon(resolution, horizon)
     discretisation = discretisation_variables(dx, horizon, contact, resolution)
+    discretisation.update(lattice_variables(lattice_origin))
     measured_test = load_test(test_dir)
     check_matches_decks(measured_test.setup, str(Path(test_dir) / "test.json"))
     measured = reduce_test(measured_test, ReductionOptions())
@@ -495,6 +514,6 @@ def simulate_measured(test_dir: Path, out: Path, resolution: str = "default", nr
                   "strain_rate_of_gc_law_per_s": rate, "material": material,
                   "effects": effects or {}, "resolution": resolution,
                   "horizon_m": horizon_of(dx, horizon), "contact": contact, "wall_s": wall,
-                  "pulse_duration_s": duration}
+                  "pulse_duration_s": duration, "lattice_origin": list(lattice_origin)}
     (out / "comparison.json").write_text(jsonio.dumps(comparison, indent=2) + "\n")
     return comparison

@@ -243,3 +243,26 @@ def test_noise_bias_quick_form(tmp_path):
     # twice the noise (a noisy maximum)
     peak = [result["shifts"][k]["mean"][0] for k in ("1", "2")]
     assert 0 < peak[0] < peak[1], result
+
+
+def test_simulator_replicates_quick_form(tmp_path):
+    # one planted test on the quick forms' grid, simulated at 3 lattice origins: the origin
+    # reaches the deck (the replicates differ), the figures are within their bounds, and a
+    # second call reuses every run
+    plant_on_the_quick_forms_grid(tmp_path / "test1", "0.01")
+    args = (str(tmp_path / "test1"), "--out", str(tmp_path / "runs"), "--replicates", "3",
+            "--resolution", QUICK_FORM_GRID, "--json", str(tmp_path / "r.json"))
+    out = bench("bench_simulator_replicates.py", *args)
+    assert re.search(r"misfit the scatter adds to a run: [0-9.]+ over \d+ features; first "
+                     r"direction \d+% of it", out), out
+    r, = json.loads((tmp_path / "r.json").read_text()).values()
+    assert r["origins"][0] == [0.0, 0.0] and len(r["origins"]) == 3
+    peaks = [row[0] for row in r["replicate_features"]]
+    assert len(set(peaks)) > 1, peaks
+    assert 0.0 < r["first_direction_share"] <= 1.0 + 1e-12
+    assert 1.0 - 1e-9 <= r["directions"] <= 2.0 + 1e-9     # 3 replicates: 2 directions
+    assert sorted(p.name for p in (tmp_path / "runs" / "test1").iterdir()) == sorted(
+        f"origin-{x:.4f}-{y:.4f}" for x, y in r["origins"])
+    again = bench("bench_simulator_replicates.py", *args)
+    r2, = json.loads((tmp_path / "r.json").read_text()).values()
+    assert again.count("replicate ") == 3 and r2["replicate_features"] == r["replicate_features"]
