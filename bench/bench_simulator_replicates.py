@@ -39,7 +39,8 @@ from peri_shpb.diagnose import (WAVE_KEYS, feature_floor, measure_waveform_test,
                                 run_window, simulated_features)
 from peri_shpb.effects import BASELINE_MATERIAL  # noqa: E402
 from peri_shpb.features import FEATURES  # noqa: E402
-from peri_shpb.simulate import simulate_measured  # noqa: E402
+from peri_shpb.errors import PeriShpbError  # noqa: E402
+from peri_shpb.simulate import parse_effects, simulate_measured  # noqa: E402
 
 NAMES = list(FEATURES) + list(WAVE_KEYS)
 
@@ -80,17 +81,6 @@ def replicate_scatter(replicates: np.ndarray, sigma: np.ndarray, floor: np.ndarr
             "directions": float(total ** 2 / np.sum(eigen ** 2)) if total > 0 else float("nan")}
 
 
-def parse_effects(items: list[str]) -> dict:
-    effects = {}
-    for item in items:
-        name, _, value = item.partition("=")
-        try:
-            effects[name] = float(value)
-        except ValueError:
-            raise SystemExit(f"--effect {item}: give NAME=VALUE") from None
-    return effects
-
-
 def replicate_features(test_dir: Path, out: Path, origins: list, effects: dict,
                        resolution: str, seed: int):
     """diagnose's view of the test (its features, noise, sigma and floor) and the simulated
@@ -128,7 +118,10 @@ def main() -> int:
     args = parser.parse_args()
     if args.replicates < 3:
         parser.error("--replicates must be at least 3")
-    effects = parse_effects(args.effect)
+    try:
+        effects = parse_effects(args.effect)       # simulate's own check of NAME=VALUE
+    except PeriShpbError as e:
+        parser.error(str(e))
     origins = lattice_origins(args.replicates, args.seed)
     results = {}
     for k, directory in enumerate(args.tests):

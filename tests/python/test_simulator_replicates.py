@@ -113,3 +113,15 @@ def test_simulate_measured_hands_the_origin_to_the_deck(make_test_dir, tmp_path,
     with pytest.raises(Stop):
         simulate.simulate_measured(directory, tmp_path / "sim0", resolution="quick")
     assert "dx" in seen and "lattice_ox" not in seen and "lattice_oy" not in seen
+
+
+@pytest.mark.parametrize("args, message", [(["--effect", "stiffness=2"], "NAME one of"),
+                                           (["--replicates", "2"], "at least 3")])
+def test_the_bench_refuses_bad_options_before_any_run(tmp_path, args, message):
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, str(PATH), str(tmp_path / "no-test"), "--out",
+                           str(tmp_path / "runs"), *args], capture_output=True, text=True)
+    assert proc.returncode == 2 and message in proc.stderr, proc.stderr
+    assert not (tmp_path / "runs").exists()
