@@ -40,6 +40,7 @@ from peri_shpb.diagnose import (WAVE_KEYS, feature_floor, measure_waveform_test,
 from peri_shpb.effects import BASELINE_MATERIAL  # noqa: E402
 from peri_shpb.features import FEATURES  # noqa: E402
 from peri_shpb.errors import PeriShpbError  # noqa: E402
+from peri_shpb.selection import effective_number  # noqa: E402
 from peri_shpb.simulate import parse_effects, simulate_measured  # noqa: E402
 
 NAMES = list(FEATURES) + list(WAVE_KEYS)
@@ -73,12 +74,13 @@ def replicate_scatter(replicates: np.ndarray, sigma: np.ndarray, floor: np.ndarr
     ratio = np.where(floor > 0, sd / np.where(floor > 0, floor, 1.0), np.nan)
     z = x[:, complete] / sigma[complete]
     z = z - z.mean(axis=0)
-    eigen = np.clip(np.linalg.eigvalsh(z.T @ z / (x.shape[0] - 1)), 0.0, None)[::-1]
+    covariance = z.T @ z / (x.shape[0] - 1)
+    eigen = np.clip(np.linalg.eigvalsh(covariance), 0.0, None)[::-1]
     total = float(eigen.sum())
     return {"sd": sd, "sd_over_floor": ratio, "features": int(complete.sum()),
             "misfit_added": total,
             "first_direction_share": float(eigen[0] / total) if total > 0 else float("nan"),
-            "directions": float(total ** 2 / np.sum(eigen ** 2)) if total > 0 else float("nan")}
+            "directions": effective_number(covariance) if total > 0 else float("nan")}
 
 
 def replicate_features(test_dir: Path, out: Path, origins: list, effects: dict,
